@@ -1,0 +1,81 @@
+cmake_minimum_required(VERSION 3.18...3.30)
+
+# The version lives in one place: this line. pyproject.toml reads it back (see [tool.scikit-build.metadata]).
+project(loadersim VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Motion planning and servo control of a 2-DOF wheel-loader driving simulator")
+
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(LOADERSIM_BUILD_TESTS "Build the GoogleTest suite (needs libgtest-dev)" OFF)
+option(LOADERSIM_BUILD_BENCH "Build the Google Benchmark programs (needs libbenchmark-dev)" OFF)
+option(LOADERSIM_BUILD_PYTHON "Build the pybind11 module loadersim._core" ${SKBUILD})
+option(LOADERSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
+option(LOADERSIM_NATIVE "Compile for the build machine's CPU (-march=native); off for portable binaries" OFF)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+# Eigen: Debian's libeigen3-dev is found in /usr; PyPI's cmeel-eigen lives under site-packages/cmeel.prefix,
+# which CMake does not search by itself, so ask cmeel where it is when a Python interpreter is around.
+find_package(Python COMPONENTS Interpreter)
+if(Python_Interpreter_FOUND)
+  execute_process(COMMAND "${Python_EXECUTABLE}" -m cmeel cmake
+                  OUTPUT_VARIABLE LOADERSIM_CMEEL_PREFIX OUTPUT_STRIP_TRAILING_WHITESPACE ERROR_QUIET)
+  if(LOADERSIM_CMEEL_PREFIX)
+    list(APPEND CMAKE_PREFIX_PATH ${LOADERSIM_CMEEL_PREFIX})
+  endif()
+endif()
+find_package(Eigen3 3.4 CONFIG REQUIRED)
+
+add_library(loadersim_warnings INTERFACE)
+if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
+  target_compile_options(loadersim_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wconversion
+                                                      -Wno-sign-conversion -Wnon-virtual-dtor -Wold-style-cast)
+  if(LOADERSIM_WARNINGS_AS_ERRORS)
+    target_compile_options(loadersim_warnings INTERFACE -Werror)
+  endif()
+  if(LOADERSIM_NATIVE)
+    target_compile_options(loadersim_warnings INTERFACE -march=native)
+  endif()
+endif()
+
+add_subdirectory(cpp/kinematics)
+add_subdirectory(cpp/controller)
+
+if(LOADERSIM_BUILD_PYTHON)
+  add_subdirectory(cpp/bindings)
+endif()
+
+if(LOADERSIM_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()
+
+if(LOADERSIM_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
+
+# ---- Exported CMake package: find_package(loadersim) gives loadersim::kinematics -------------------------
+if(NOT SKBUILD)
+  include(GNUInstallDirs)
+  include(CMakePackageConfigHelpers)
+  install(TARGETS loadersim_kinematics loadersim_warnings EXPORT loadersimTargets
+          ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
+          INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY cpp/kinematics/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
+  configure_package_config_file(cmake/loadersimConfig.cmake.in
+                                ${CMAKE_CURRENT_BINARY_DIR}/loadersimConfig.cmake
+                                INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
+  write_basic_package_version_file(${CMAKE_CURRENT_BINARY_DIR}/loadersimConfigVersion.cmake
+                                   COMPATIBILITY SameMinorVersion)
+  install(FILES ${CMAKE_CURRENT_BINARY_DIR}/loadersimConfig.cmake
+                ${CMAKE_CURRENT_BINARY_DIR}/loadersimConfigVersion.cmake
+          DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
+endif()

@@ -1,0 +1,7 @@
+set(PYBIND11_FINDPYTHON ON)
+find_package(Python REQUIRED COMPONENTS Interpreter Development.Module)
+find_package(pybind11 CONFIG REQUIRED)
+pybind11_add_module(_core MODULE module.cpp)
+target_link_libraries(_core PRIVATE loadersim::kinematics loadersim_warnings)
+target_compile_definitions(_core PRIVATE LOADERSIM_VERSION="${PROJECT_VERSION}")
+install(TARGETS _core DESTINATION loadersim)

@@ -1,0 +1,20 @@
+find_package(GTest REQUIRED)
+include(GoogleTest)
+
+add_executable(loadersim_tests
+  cpp/test_kinematics.cpp
+  cpp/test_dynamics.cpp
+  cpp/test_params.cpp
+  cpp/test_allocation.cpp
+  cpp/alloc_guard.cpp
+)
+target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics GTest::gtest GTest::gtest_main loadersim_warnings)
+gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)
+
+# The exported package works for another CMake project: install into the build tree, then configure and
+# build tests/consumer against it.
+add_test(NAME cmake_package_consumer
+  COMMAND ${CMAKE_COMMAND}
+    -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
+    -DPREFIX_PATH=${LOADERSIM_CMEEL_PREFIX}
+    -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)

@@ -1,0 +1,52 @@
+// The real-time calls allocate nothing: 10,000 calls of each with allocation counting on.
+#include <gtest/gtest.h>
+
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "loadersim/kinematics/mechanism.hpp"
+
+namespace loadersim::test {
+namespace {
+
+TEST(Allocation, TheCounterSeesAnAllocation) {
+  // The check below could not fail if the counter were blind: prove it is not.
+  AllocationCounter counter;
+  std::vector<double>* v = new std::vector<double>(100);
+  const std::size_t n = counter.count();
+  delete v;
+  EXPECT_GE(n, 2u);
+}
+
+TEST(Allocation, HotCallsDoNotAllocate) {
+  const Mechanism model;
+  MechanismData data;
+  Vector2 acc = Vector2::Zero();
+  std::size_t allocations = 0;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < 10000; ++k) {
+      const double t = 1e-3 * k;
+      const Vector2 s(0.5 + 0.04 * std::sin(7 * t), 0.5 + 0.03 * std::cos(5 * t));
+      const Vector2 sd(0.3 * std::cos(7 * t), -0.2 * std::sin(5 * t)), sdd(-2.0, 1.0);
+      Status st = forward(model, data, s);
+      st = inverse(model, data, data.roll_rad, data.pitch_rad);
+      st = jacobians(model, data, s);
+      acc += (point_jacobian(data, Vector3(0.1, 0.2, 0.3)) * sd).head<2>();
+      acc += angular_jacobian(data, Frame::kPlatform).topRows<2>() * sd;
+      st = motion(model, data, s, sd, sdd);
+      st = inverse_dynamics(model, data, s, sd, sdd);
+      st = forward_dynamics(model, data, s, sd, data.F);
+      st = inverse_velocity(model, data, s, Vector2(0.1, -0.2), Frame::kPlatform);
+      st = forward(model, data, Vector2(5.0, 5.0));  // an error path
+      (void)to_string(st);
+      acc += data.s_ddot + data.s_dot;
+    }
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_TRUE(acc.allFinite());
+}
+
+}  // namespace
+}  // namespace loadersim::test
