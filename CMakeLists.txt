@@ -10,7 +10,12 @@ endif()
 
 option(LOADERSIM_BUILD_TESTS "Build the GoogleTest suite (needs libgtest-dev)" OFF)
 option(LOADERSIM_BUILD_BENCH "Build the Google Benchmark programs (needs libbenchmark-dev)" OFF)
-option(LOADERSIM_BUILD_PYTHON "Build the pybind11 module loadersim._core" ${SKBUILD})
+if(SKBUILD)
+  set(loadersim_python_default ON)
+else()
+  set(loadersim_python_default OFF)
+endif()
+option(LOADERSIM_BUILD_PYTHON "Build the pybind11 module loadersim._core" ${loadersim_python_default})
 option(LOADERSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(LOADERSIM_NATIVE "Compile for the build machine's CPU (-march=native); off for portable binaries" OFF)
 

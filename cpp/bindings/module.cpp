@@ -1,0 +1,293 @@
+// Python bindings: loadersim._core. Thin: every loop over samples runs here, in C++, with the GIL released;
+// statuses become ValueError at this boundary only, with the sample index and the reason.
+// The Python package (python/harness/loadersim) wraps these in the public API.
+#include <pybind11/eigen.h>
+#include <pybind11/numpy.h>
+#include <pybind11/pybind11.h>
+#include <pybind11/stl.h>
+
+#include <sstream>
+#include <string>
+
+#include "loadersim/kinematics/mechanism.hpp"
+
+namespace py = pybind11;
+using namespace loadersim;
+
+namespace {
+
+using Array = py::array_t<double, py::array::c_style | py::array::forcecast>;
+
+// Shape check of an (N, k) array; `name` appears in the message.
+const double* rows(const Array& a, py::ssize_t n, py::ssize_t k, const char* name) {
+  if (a.ndim() != 2 || a.shape(0) != n || a.shape(1) != k) {
+    std::ostringstream o;
+    o << name << " must have shape (" << n << ", " << k << "), got (";
+    for (py::ssize_t i = 0; i < a.ndim(); ++i) o << (i ? ", " : "") << a.shape(i);
+    o << ")";
+    throw py::value_error(o.str());
+  }
+  return a.data();
+}
+
+py::ssize_t count(const Array& s) {
+  if (s.ndim() != 2 || s.shape(1) != 2) throw py::value_error("s must have shape (N, 2)");
+  return s.shape(0);
+}
+
+// Runs body(i) for i in [0, n) without the GIL; stops at the first failing sample and raises.
+template <class Body>
+void for_each_sample(py::ssize_t n, const double* s, Body&& body) {
+  py::ssize_t bad = -1;
+  Status bad_status = Status::kOk;
+  {
+    py::gil_scoped_release release;
+    for (py::ssize_t i = 0; i < n; ++i) {
+      const Status st = body(i);
+      if (st != Status::kOk) {
+        bad = i;
+        bad_status = st;
+        break;
+      }
+    }
+  }
+  if (bad >= 0) {
+    std::ostringstream o;
+    o.precision(10);
+    o << "sample " << bad;
+    if (s != nullptr) o << " (s = [" << s[2 * bad] << ", " << s[2 * bad + 1] << "] m)";
+    o << ": " << to_string(bad_status);
+    throw py::value_error(o.str());
+  }
+}
+
+Frame frame_of(const std::string& f) {
+  if (f == "base") return Frame::kBase;
+  if (f == "platform") return Frame::kPlatform;
+  throw py::value_error("frame must be 'base' or 'platform', got '" + f + "'");
+}
+
+Vector2 v2(const double* p) { return {p[0], p[1]}; }
+
+// The C++ model. Each call uses its own MechanismData on the stack, so concurrent calls from several Python
+// threads (the GIL is released inside) never share scratch memory.
+struct Model {
+  Mechanism model;
+};
+
+template <class Fn>
+Array per_sample(Model& m, const Array& s, std::vector<py::ssize_t> shape, Fn&& fn) {
+  const py::ssize_t n = count(s);
+  shape.insert(shape.begin(), n);
+  Array out(shape);
+  const double* sp = s.data();
+  double* o = out.mutable_data();
+  const py::ssize_t stride = out.size() / std::max<py::ssize_t>(n, 1);
+  MechanismData data;
+  for_each_sample(n, sp, [&](py::ssize_t i) { return fn(i, v2(sp + 2 * i), o + stride * i, data); });
+  return out;
+}
+
+void put(const Matrix32& J, double* o) {  // row-major (3, 2)
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 2; ++c) o[2 * r + c] = J(r, c);
+}
+
+}  // namespace
+
+PYBIND11_MODULE(_core, mod) {
+  mod.doc() = "loadersim C++ core (kinematics and dynamics of the 2-DOF cab platform)";
+  mod.attr("__version__") = LOADERSIM_VERSION;
+
+  py::class_<RockerBodyParams>(mod, "RockerBodyParams")
+      .def(py::init<>())
+      .def_readwrite("mass_kg", &RockerBodyParams::mass_kg)
+      .def_readwrite("com_m", &RockerBodyParams::com_m)
+      .def_readwrite("inertia_kgm2", &RockerBodyParams::inertia_kgm2);
+  py::class_<ActuatorBodyParams>(mod, "ActuatorBodyParams")
+      .def(py::init<>())
+      .def_readwrite("mass_kg", &ActuatorBodyParams::mass_kg)
+      .def_readwrite("com_offset_m", &ActuatorBodyParams::com_offset_m)
+      .def_readwrite("transverse_inertia_kgm2", &ActuatorBodyParams::transverse_inertia_kgm2);
+
+  py::class_<MechanismParams>(mod, "MechanismParams")
+      .def(py::init<>())
+      .def_static("defaults", &MechanismParams::defaults)
+      .def_readwrite("A1", &MechanismParams::A1)
+      .def_readwrite("B1", &MechanismParams::B1)
+      .def_readwrite("A2", &MechanismParams::A2)
+      .def_readwrite("A3", &MechanismParams::A3)
+      .def_readwrite("B2", &MechanismParams::B2)
+      .def_readwrite("B3", &MechanismParams::B3)
+      .def_readwrite("C4", &MechanismParams::C4)
+      .def_readwrite("A4", &MechanismParams::A4)
+      .def_readwrite("platform_mass_kg", &MechanismParams::platform_mass_kg)
+      .def_readwrite("platform_com_m", &MechanismParams::platform_com_m)
+      .def_readwrite("platform_inertia_kgm2", &MechanismParams::platform_inertia_kgm2)
+      .def_readwrite("rocker2", &MechanismParams::rocker2)
+      .def_readwrite("rocker3", &MechanismParams::rocker3)
+      .def_readwrite("cylinder1", &MechanismParams::cylinder1)
+      .def_readwrite("piston1", &MechanismParams::piston1)
+      .def_readwrite("cylinder4", &MechanismParams::cylinder4)
+      .def_readwrite("piston4", &MechanismParams::piston4)
+      .def_readwrite("gravity_mps2", &MechanismParams::gravity_mps2)
+      .def_readwrite("workspace_roll_max_rad", &MechanismParams::workspace_roll_max_rad)
+      .def_readwrite("workspace_pitch_max_rad", &MechanismParams::workspace_pitch_max_rad)
+      .def_readwrite("end_stop_min_m", &MechanismParams::end_stop_min_m)
+      .def_readwrite("end_stop_max_m", &MechanismParams::end_stop_max_m);
+
+  py::class_<Model>(mod, "Model", "C++ Mechanism (validated, constant) with its preallocated MechanismData.")
+      .def(py::init<>())
+      .def(
+          "configure",
+          [](Model& m, const MechanismParams& p) -> py::object {
+            const ConfigError e = m.model.configure(p);
+            if (e.ok()) return py::none();
+            return py::make_tuple(e.field, e.message);
+          },
+          "Validate and adopt params. Returns None, or (field, message) and leaves the model unchanged.")
+      .def_property_readonly("params", [](const Model& m) { return m.model.params(); })
+      .def_property_readonly("neutral_lengths", [](const Model& m) { return m.model.neutral_lengths(); })
+      .def_property_readonly("workspace_lengths", [](const Model& m) { return m.model.workspace_lengths(); })
+      .def("forward",
+           [](Model& m, const Array& s) {
+             const py::ssize_t n = count(s);
+             Array roll(n), pitch(n), R({n, py::ssize_t(3), py::ssize_t(3)}), origin({n, py::ssize_t(3)});
+             double *pr = roll.mutable_data(), *pp = pitch.mutable_data(), *pR = R.mutable_data(),
+                    *po = origin.mutable_data();
+             const double* sp = s.data();
+             MechanismData data;
+             for_each_sample(n, sp, [&](py::ssize_t i) {
+               const Status st = forward(m.model, data, v2(sp + 2 * i));
+               if (st != Status::kOk) return st;
+               pr[i] = data.roll_rad;
+               pp[i] = data.pitch_rad;
+               for (int r = 0; r < 3; ++r) {
+                 for (int c = 0; c < 3; ++c) pR[9 * i + 3 * r + c] = data.R(r, c);
+                 po[3 * i + r] = data.origin(r);
+               }
+               return st;
+             });
+             return py::make_tuple(roll, pitch, R, origin);
+           })
+      .def("joints",
+           [](Model& m, const Array& s) {
+             // (N, 4, 3): B1, B2, B3, C4 in the base frame, for drawings
+             return per_sample(m, s, {4, 3}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = forward(m.model, data, si);
+               const Vector3* pts[] = {&data.B1, &data.B2, &data.B3, &data.C4};
+               for (int k = 0; k < 4; ++k)
+                 for (int r = 0; r < 3; ++r) o[3 * k + r] = (*pts[k])(r);
+               return st;
+             });
+           })
+      .def("inverse",
+           [](Model& m, const Array& roll, const Array& pitch) {
+             if (roll.ndim() != 1 || pitch.ndim() != 1 || roll.shape(0) != pitch.shape(0))
+               throw py::value_error("roll and pitch must be 1-D arrays of the same length");
+             const py::ssize_t n = roll.shape(0);
+             Array out({n, py::ssize_t(2)});
+             const double *pr = roll.data(), *pp = pitch.data();
+             double* o = out.mutable_data();
+             py::ssize_t bad = -1;
+             Status bad_st = Status::kOk;
+             MechanismData data;
+             {
+               py::gil_scoped_release release;
+               for (py::ssize_t i = 0; i < n; ++i) {
+                 const Status st = inverse(m.model, data, pr[i], pp[i]);
+                 if (st != Status::kOk) {
+                   bad = i;
+                   bad_st = st;
+                   break;
+                 }
+                 o[2 * i] = data.s.x();
+                 o[2 * i + 1] = data.s.y();
+               }
+             }
+             if (bad >= 0) {
+               std::ostringstream e;
+               e.precision(10);
+               e << "sample " << bad << " (roll = " << pr[bad] << " rad, pitch = " << pp[bad]
+                 << " rad): " << to_string(bad_st);
+               throw py::value_error(e.str());
+             }
+             return out;
+           })
+      .def("angular_jacobian",
+           [](Model& m, const Array& s, const std::string& frame) {
+             const Frame f = frame_of(frame);
+             return per_sample(m, s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = jacobians(m.model, data, si);
+               put(angular_jacobian(data, f), o);
+               return st;
+             });
+           })
+      .def("point_jacobian",
+           [](Model& m, const Array& s, const Vector3& r_p) {
+             if (!r_p.allFinite()) throw py::value_error("r_p must be finite");
+             return per_sample(m, s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = jacobians(m.model, data, si);
+               put(point_jacobian(data, r_p), o);
+               return st;
+             });
+           })
+      .def("inverse_velocity",
+           [](Model& m, const Array& s, const Array& w, const std::string& frame) {
+             const Frame f = frame_of(frame);
+             const double* wp = rows(w, count(s), 2, "omega_xy");
+             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = inverse_velocity(m.model, data, si, v2(wp + 2 * i), f);
+               o[0] = data.s_dot.x();
+               o[1] = data.s_dot.y();
+               return st;
+             });
+           })
+      .def("inverse_dynamics",
+           [](Model& m, const Array& s, const Array& sd, const Array& sdd) {
+             const double* a = rows(sd, count(s), 2, "s_dot");
+             const double* b = rows(sdd, count(s), 2, "s_ddot");
+             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = inverse_dynamics(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
+               o[0] = data.F.x();
+               o[1] = data.F.y();
+               return st;
+             });
+           })
+      .def("forward_dynamics",
+           [](Model& m, const Array& s, const Array& sd, const Array& F) {
+             const double* a = rows(sd, count(s), 2, "s_dot");
+             const double* b = rows(F, count(s), 2, "F");
+             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = forward_dynamics(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
+               o[0] = data.s_ddot.x();
+               o[1] = data.s_ddot.y();
+               return st;
+             });
+           })
+      .def("mass_matrix",
+           [](Model& m, const Array& s) {
+             return per_sample(m, s, {2, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = inverse_dynamics(m.model, data, si, Vector2::Zero(), Vector2::Zero());
+               o[0] = data.M(0, 0);
+               o[1] = data.M(0, 1);
+               o[2] = data.M(1, 0);
+               o[3] = data.M(1, 1);
+               return st;
+             });
+           })
+      .def("motion",
+           [](Model& m, const Array& s, const Array& sd, const Array& sdd) {
+             // (N, 6, 3): omega, epsilon, v_origin, a_origin, v_com, a_com (base frame)
+             const double* a = rows(sd, count(s), 2, "s_dot");
+             const double* b = rows(sdd, count(s), 2, "s_ddot");
+             return per_sample(m, s, {6, 3}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+               const Status st = motion(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
+               const Vector3* v[] = {&data.omega,    &data.epsilon, &data.v_origin,
+                                     &data.a_origin, &data.v_com,   &data.a_com};
+               for (int k = 0; k < 6; ++k)
+                 for (int r = 0; r < 3; ++r) o[3 * k + r] = (*v[k])(r);
+               return st;
+             });
+           });
+}

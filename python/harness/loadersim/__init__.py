@@ -1,0 +1,11 @@
+"""loadersim: motion planning and servo control of a 2-DOF wheel-loader driving simulator.
+
+The compiled core (``loadersim._core``) does the numerics; this package gives it a Python face that mirrors
+the C++ API (``cpp/kinematics``). Start with :class:`Mechanism`.
+"""
+
+from ._core import MechanismParams, __version__
+from .config import ConfigFileError
+from .mechanism import Mechanism, Pose
+
+__all__ = ["ConfigFileError", "Mechanism", "MechanismParams", "Pose", "__version__"]

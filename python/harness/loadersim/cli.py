@@ -1,0 +1,75 @@
+"""The ``loadersim`` command."""
+
+from __future__ import annotations
+
+import argparse
+import csv
+import json
+import sys
+from pathlib import Path
+
+from . import __version__
+from .config import ConfigFileError
+from .mechanism import Mechanism
+
+
+def _mechanism(config: str | None) -> Mechanism:
+    return Mechanism.from_toml(config) if config else Mechanism.default()
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """Main job on the embedded default. For now: the workspace table and a drawing of the extremes."""
+    from .drawing import draw_poses
+    from .workspace import format_table, rows_as_dicts, workspace_poses, workspace_table
+
+    mech = _mechanism(args.config)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    rows = workspace_table(mech)
+    print(f"loadersim {__version__}: workspace of the 2-DOF cab platform ({args.config or 'embedded default'})\n")
+    print(format_table(rows, mech))
+    dicts = rows_as_dicts(rows)
+    with open(out / "workspace.csv", "w", newline="") as f:
+        w = csv.DictWriter(f, fieldnames=list(dicts[0]))
+        w.writeheader()
+        w.writerows(dicts)
+    (out / "workspace.json").write_text(
+        json.dumps(
+            {
+                "version": __version__,
+                "config": args.config or "embedded default",
+                "poses": dicts,
+                "workspace_lengths_m": mech.workspace_lengths().tolist(),
+                "end_stops_m": mech.end_stops.tolist(),
+            },
+            indent=2,
+        )
+    )
+    poses = [p for p in workspace_poses(mech) if p[0] == "middle" or p[0].startswith("corner")]
+    png = draw_poses(mech, poses, out / "mechanism.png")
+    print(f"\nwrote {out / 'workspace.csv'}, {out / 'workspace.json'}, {png}")
+    return 0
+
+
+def build_parser() -> argparse.ArgumentParser:
+    parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
+    parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
+    sub = parser.add_subparsers(dest="command", required=True)
+    demo = sub.add_parser("demo", help="run the main job on the embedded default (workspace table + drawing)")
+    demo.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.set_defaults(func=cmd_demo)
+    return parser
+
+
+def main(argv: list[str] | None = None) -> int:
+    args = build_parser().parse_args(argv)
+    try:
+        return args.func(args)
+    except (ConfigFileError, ValueError) as e:
+        print(f"loadersim: error: {e}", file=sys.stderr)
+        return 2
+
+
+if __name__ == "__main__":
+    sys.exit(main())
