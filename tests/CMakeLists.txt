@@ -6,6 +6,7 @@ add_executable(loadersim_tests
   cpp/test_dynamics.cpp
   cpp/test_params.cpp
   cpp/test_allocation.cpp
+  cpp/test_oracle.cpp
   cpp/alloc_guard.cpp
 )
 target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics GTest::gtest GTest::gtest_main loadersim_warnings)

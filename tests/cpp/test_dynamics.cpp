@@ -128,8 +128,8 @@ double potential(const Mechanism& m, const MechanismData& d) {
     const Eigen::Vector3d r = com0 - A;
     return A.z() + std::sin(th) * r.y() + std::cos(th) * r.z();
   };
-  V += p.rocker2.mass_kg * g * rocker_z(p.A2, p.rocker2.com_m, d.rocker2_rad);
-  V += p.rocker3.mass_kg * g * rocker_z(p.A3, p.rocker3.com_m, d.rocker3_rad);
+  V += p.rocker2.mass_kg * g * rocker_z(p.A2, p.rocker2.com_m, rotation_angle(d.rocker2_cs));
+  V += p.rocker3.mass_kg * g * rocker_z(p.A3, p.rocker3.com_m, rotation_angle(d.rocker3_cs));
   const Eigen::Vector3d u1 = (d.B1 - p.A1).normalized(), u4 = (d.C4 - p.A4).normalized();
   V += p.cylinder1.mass_kg * g * (p.A1 + p.cylinder1.com_offset_m * u1).z();
   V += p.piston1.mass_kg * g * (d.B1 - p.piston1.com_offset_m * u1).z();
@@ -193,7 +193,7 @@ TEST(Symmetry, MirrorRollKeepsPoseS1AndF1) {
       const Vector2 bias(d.epsilon.x(), d.epsilon.dot(d.R.col(1)));  // (roll¨, pitch¨) at s̈ = 0
       const Vector2 sdd = A.inverse() * (Vector2(sg * q.roll_dd, q.pitch_dd) - bias);
       ASSERT_EQ(inverse_dynamics(m, d, s, sd, sdd), Status::kOk);
-      EXPECT_NEAR(d.roll_rad, sg * q.roll, 1e-12);
+      EXPECT_NEAR(std::atan2(d.R(2, 1), d.R(1, 1)), sg * q.roll, 1e-12);
       EXPECT_NEAR(d.epsilon.x(), sg * q.roll_dd, 1e-9);
       F1s(side) = d.F.x();
       if (side == 1) {

@@ -80,6 +80,7 @@ TEST(RoundTrip, ForwardOfInverseAndInverseOfForwardOverWorkspaceAndStrokes) {
       MechanismData d;
       ASSERT_EQ(jacobians(m, d, s), Status::kOk) << s.transpose();
       const double cond = d.J_omega.topRows<2>().norm() * d.J_omega.topRows<2>().inverse().norm();
+      ASSERT_EQ(forward(m, d, s), Status::kOk);  // the angles come from the position-level call
       MechanismData back;
       ASSERT_EQ(inverse(m, back, d.roll_rad, d.pitch_rad), Status::kOk);
       EXPECT_LT((back.s - s).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, cond)) << s.transpose();
@@ -123,12 +124,24 @@ TEST(RoundTrip, NearTheSingularBordersTheErrorScalesWithTheCondition) {
       const Matrix2 A = d.J_omega.topRows<2>();
       const double cond = A.norm() * A.inverse().norm();
       worst_cond = std::max(worst_cond, cond);
+      ASSERT_EQ(forward(m, d, s), Status::kOk);
       MechanismData back;
       ASSERT_EQ(inverse(m, back, d.roll_rad, d.pitch_rad), Status::kOk) << s.transpose();
       EXPECT_LT((back.s - s).cwiseAbs().maxCoeff(), 1e-12 * std::max(1.0, cond)) << "gap " << gap;
     }
   }
   EXPECT_GT(worst_cond, 100.0);  // the walk really went near a singular border
+}
+
+TEST(Jacobians, RateCallsFillThePoseButMarkTheAnglesNotComputed) {
+  MechanismData d, f;
+  const Vector2 s(0.53, 0.47);
+  ASSERT_EQ(forward(model(), f, s), Status::kOk);
+  ASSERT_EQ(inverse_dynamics(model(), d, s, Vector2(0.1, 0.2), Vector2::Zero()), Status::kOk);
+  EXPECT_TRUE(std::isnan(d.roll_rad) && std::isnan(d.pitch_rad));
+  EXPECT_LT((d.R - f.R).norm(), 1e-15);
+  EXPECT_LT((d.origin - f.origin).norm(), 1e-15);
+  EXPECT_NEAR(std::atan2(d.R(2, 1), d.R(1, 1)), f.roll_rad, 1e-15);
 }
 
 TEST(Jacobians, MiddlePositionFigures) {
@@ -172,8 +185,8 @@ TEST_P(JacobianFd, EveryJacobianMatchesCentralDifferences) {
     EXPECT_LT((d.J_com.col(i) - (com_of(m, b) - com_of(m, a)) / (2 * h)).norm(), 1e-8) << "J_com col " << i;
     const Eigen::Vector3d pa = a.origin + a.R * r_any, pb = b.origin + b.R * r_any;
     EXPECT_LT((J_any.col(i) - (pb - pa) / (2 * h)).norm(), 1e-8) << "point_jacobian col " << i;
-    EXPECT_NEAR(d.J_rocker2(i), (b.rocker2_rad - a.rocker2_rad) / (2 * h), 1e-8);
-    EXPECT_NEAR(d.J_rocker3(i), (b.rocker3_rad - a.rocker3_rad) / (2 * h), 1e-8);
+    EXPECT_NEAR(d.J_rocker2(i), (rotation_angle(b.rocker2_cs) - rotation_angle(a.rocker2_cs)) / (2 * h), 1e-8);
+    EXPECT_NEAR(d.J_rocker3(i), (rotation_angle(b.rocker3_cs) - rotation_angle(a.rocker3_cs)) / (2 * h), 1e-8);
   }
   // point_jacobian at O_k is J_com (3.5)
   EXPECT_LT((point_jacobian(d, rk) - d.J_com).norm(), 1e-14);

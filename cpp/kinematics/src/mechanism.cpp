@@ -10,9 +10,11 @@
 #include <Eigen/Eigenvalues>
 #include <algorithm>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "loadersim/kinematics/jet.hpp"
+#include "loadersim/kinematics/oracle.hpp"
 
 namespace loadersim {
 namespace {
@@ -95,74 +97,100 @@ bool finite(double a) { return std::isfinite(a); }
 // The second relationship of the paper's Fig. 2 in the plane: the point X at distance a from P and b from Q,
 // on the side `side` of the directed line P→Q (+1: left, i.e. cross(Q−P, X−P) > 0). False when the triangle
 // does not close (or closes flat, which is the singular border of the assemblable set).
+// X = P + k_along·PQ + k_normal·n(PQ), n(v) = x_r × v = (−v.z, v.y), with k_along = α/L, k_normal = β/L:
+// written with 1/L² so that it costs one reciprocal and one square root.
 template <class TP, class TQ, class Ta, class Tb, class TX>
 bool triangle(const V2<TP>& P, const V2<TQ>& Q, const Ta& a, const Tb& b, double side, V2<TX>& X) {
   const auto PQ = Q - P;
   const auto L2 = dot(PQ, PQ);
   if (!(value(L2) > 0.0)) return false;
-  const auto L = sqrt(L2);
-  const auto alpha = (a * a + L2 - b * b) / (2.0 * L);
-  const auto beta2 = a * a - alpha * alpha;
-  if (!(value(beta2) > 0.0)) return false;
-  const auto beta = side * sqrt(beta2);
-  // X = P + (alpha·PQ + beta·n(PQ)) / L, with n(v) = x_r × v = (−v.z, v.y)
-  const auto k_along = alpha / L;
-  const auto k_normal = beta / L;
+  const auto inv_L2 = 1.0 / L2;
+  const auto a2 = a * a;
+  const auto k_along = 0.5 * (a2 + L2 - b * b) * inv_L2;
+  const auto kn2 = a2 * inv_L2 - k_along * k_along;  // (β/L)²
+  if (!(value(kn2) > 0.0)) return false;
+  const auto k_normal = side * sqrt(kn2);
   X.y = P.y + k_along * PQ.y - k_normal * PQ.z;
   X.z = P.z + k_along * PQ.z + k_normal * PQ.y;
   return true;
 }
 
-// Every point of the mechanism for lengths (s1, s4), by successive unit vectors.
+// triangle() with a fixed side P→Q whose |PQ|² and 1/|PQ|² are known: no division at run time.
+template <class Tb, class TX>
+bool triangle_fixed(const V2<double>& P, const V2<double>& PQ, double L2, double inv_L2, double a, const Tb& b,
+                    double side, V2<TX>& X) {
+  using detail::sqrt;
+  using std::sqrt;
+  const double a2 = a * a;
+  const auto k_along = (0.5 * inv_L2) * ((a2 + L2) - b * b);
+  const auto kn2 = a2 * inv_L2 - k_along * k_along;
+  if (!(value(kn2) > 0.0)) return false;
+  const auto k_normal = side * sqrt(kn2);
+  X.y = P.y + k_along * PQ.y - k_normal * PQ.z;
+  X.z = P.z + k_along * PQ.z + k_normal * PQ.y;
+  return true;
+}
+
+// The planar part of the chain: everything actuator 4 sets (it depends on s4 alone).
 template <class T>
-struct Chain {
+struct FourBar {
   V2<T> c4, b2, b3, op;  // C4, B2, B3, O_p in the four-bar plane
+  V2<T> yp;              // y_p (its x component is 0)
   T rot2_c, rot2_s;      // rocker 2 rotation from the middle position (cos, sin)
   T rot3_c, rot3_s;      // rocker 3 rotation
-  V2<T> yp;              // y_p (its x component is 0)
-  T cp, sp;              // cos, sin of pitch about y_p
-  V3<T> xp, zp;          // platform axes x_p, z_p
-  V3<T> b1;              // B1
+};
+
+// Every point of the mechanism for lengths (s1, s4), by successive unit vectors.
+template <class T>
+struct Chain : FourBar<T> {
+  T cp, sp;      // cos, sin of pitch about y_p
+  V3<T> xp, zp;  // platform axes x_p, z_p
+  V3<T> b1;      // B1
 };
 
 template <class T>
-Status solve_chain(const Mechanism& m, const T& s1, const T& s4, Chain<T>& c) {
-  using std::sqrt;
+Status solve_fourbar(const Mechanism& m, const T& s4, FourBar<T>& c) {
   using detail::sqrt;
+  using std::sqrt;
   const Mechanism::Planar& g = m.planar();
   const V2<double> a2{g.a2.x(), g.a2.y()}, a3{g.a3.x(), g.a3.y()}, a4{g.a4.x(), g.a4.y()};
   const V2<double> b2_0{g.b2_0.x(), g.b2_0.y()}, b3_0{g.b3_0.x(), g.b3_0.y()}, c4_0{g.c4_0.x(), g.c4_0.y()};
-
   // 1. Triangle A2-A4-C4: |A2C4| = c2 (lever), |A4C4| = s4.
-  if (!triangle(a2, a4, g.c2, s4, g.side_c4, c.c4)) return Status::kActuator4NotAssemblable;
+  if (!triangle_fixed(a2, a4 - a2, g.l24sq, g.inv_l24sq, g.c2, s4, g.side_c4, c.c4))
+    return Status::kActuator4NotAssemblable;
   // 2. Rocker 2 turns as a rigid body: the rotation that takes A2C4 (middle) to A2C4 (now) also takes A2B2.
   const V2<double> lever0 = c4_0 - a2;
   const auto lever = c.c4 - a2;
-  const double inv_c2sq = 1.0 / (g.c2 * g.c2);
-  c.rot2_c = dot(lever0, lever) * inv_c2sq;
-  c.rot2_s = cross(lever0, lever) * inv_c2sq;
+  c.rot2_c = dot(lever0, lever) * g.inv_c2sq;
+  c.rot2_s = cross(lever0, lever) * g.inv_c2sq;
   c.b2 = a2 + rotate(c.rot2_c, c.rot2_s, b2_0 - a2);
   // 3. Four-bar closure: |B2B3| = b23, |A3B3| = d3.
   if (!triangle(c.b2, a3, g.b23, g.d3, g.side_b3, c.b3)) return Status::kFourBarNotAssemblable;
   const V2<double> r3_0 = b3_0 - a3;
   const auto r3 = c.b3 - a3;
-  const double inv_d3sq = 1.0 / (g.d3 * g.d3);
-  c.rot3_c = dot(r3_0, r3) * inv_d3sq;
-  c.rot3_s = cross(r3_0, r3) * inv_d3sq;
-  c.yp = scale(1.0 / g.b23, c.b2 - c.b3);
+  c.rot3_c = dot(r3_0, r3) * g.inv_d3sq;
+  c.rot3_s = cross(r3_0, r3) * g.inv_d3sq;
+  c.yp = scale(g.inv_b23, c.b2 - c.b3);
   c.op = scale(0.5, c.b2 + c.b3);
+  return Status::kOk;
+}
+
+template <class T>
+Status solve_pitch(const Mechanism& m, const T& s1, Chain<T>& c) {
+  using detail::sqrt;
+  using std::sqrt;
   // 4. Actuator 1: pitch about y_p such that |A1B1| = s1. In the rolled frame (x_r, y_p, z'), with
   //    u = A1 − O_p and b = B1 in platform axes: s1² = |b|² + |u|² − 2[P cos p + Q sin p + u_y b_y].
   const Eigen::Vector3d& A1 = m.a1();
   const Eigen::Vector3d& b = m.b1_p();
-  const T dx = T(A1.x());
+  const double dx = A1.x();
   const auto dy = A1.y() - c.op.y;
   const auto dz = A1.z() - c.op.z;
   const auto uy = c.yp.y * dy + c.yp.z * dz;
   const auto uz = c.yp.y * dz - c.yp.z * dy;  // z' = x_r × y_p = (0, −y_pz, y_py)
-  const auto P = dx * b.x() + uz * b.z();
+  const auto P = uz * b.z() + dx * b.x();
   const auto Q = dx * b.z() - uz * b.x();
-  const auto W = 0.5 * (b.squaredNorm() + dx * dx + dy * dy + dz * dz - s1 * s1) - uy * b.y();
+  const auto W = 0.5 * (dy * dy + dz * dz - s1 * s1 + (b.squaredNorm() + dx * dx)) - uy * b.y();
   const auto rho2 = P * P + Q * Q;
   const auto r2 = rho2 - W * W;
   if (!(value(r2) > 0.0)) return Status::kActuator1NotAssemblable;
@@ -179,9 +207,17 @@ Status solve_chain(const Mechanism& m, const T& s1, const T& s4, Chain<T>& c) {
   return Status::kOk;
 }
 
-// ---- pose output shared by forward() and the Jet path ---------------------------------------------------
 template <class T>
-void write_pose(const Chain<T>& c, MechanismData& d) {
+Status solve_chain(const Mechanism& m, const T& s1, const T& s4, Chain<T>& c) {
+  const Status st = solve_fourbar(m, s4, c);
+  return st != Status::kOk ? st : solve_pitch(m, s1, c);
+}
+
+// ---- pose output shared by forward() and the Jet path ---------------------------------------------------
+// Pose output shared by every call. The angles cost two atan2 (a third of the forward problem), so only the
+// position-level calls (`with_angles`) compute them; the rate and dynamics calls mark them not computed (NaN).
+template <class T>
+void write_pose(const Chain<T>& c, MechanismData& d, bool with_angles) {
   d.B2 = {0.0, value(c.b2.y), value(c.b2.z)};
   d.B3 = {0.0, value(c.b3.y), value(c.b3.z)};
   d.C4 = {0.0, value(c.c4.y), value(c.c4.z)};
@@ -191,10 +227,14 @@ void write_pose(const Chain<T>& c, MechanismData& d) {
   d.R.col(0) = Eigen::Vector3d(value(c.xp.x), value(c.xp.y), value(c.xp.z));
   d.R.col(1) = Eigen::Vector3d(0.0, ypy, ypz);
   d.R.col(2) = Eigen::Vector3d(value(c.zp.x), value(c.zp.y), value(c.zp.z));
-  d.roll_rad = std::atan2(ypz, ypy);
-  d.pitch_rad = std::atan2(value(c.sp), value(c.cp));
-  d.rocker2_rad = std::atan2(value(c.rot2_s), value(c.rot2_c));
-  d.rocker3_rad = std::atan2(value(c.rot3_s), value(c.rot3_c));
+  d.rocker2_cs = Vector2(value(c.rot2_c), value(c.rot2_s));
+  d.rocker3_cs = Vector2(value(c.rot3_c), value(c.rot3_s));
+  if (with_angles) {
+    d.roll_rad = std::atan2(ypz, ypy);
+    d.pitch_rad = std::atan2(value(c.sp), value(c.cp));
+  } else {
+    d.roll_rad = d.pitch_rad = std::numeric_limits<double>::quiet_NaN();
+  }
 }
 
 Eigen::Matrix3d skew(const Eigen::Vector3d& w) {
@@ -212,9 +252,10 @@ struct BodyMotion {
 
 // Adds the body's share of the virtual-power balance (3.6) to F and of the kinetic energy to M.
 void accumulate(const BodyMotion& b, double mass, const Eigen::Vector3d& gravity, Vector2& F, Matrix2& M) {
-  const Eigen::Vector3d torque = b.I * b.e + b.w.cross(b.I * b.w);
-  F.noalias() += mass * b.Jv.transpose() * (b.a - gravity) + b.Jw.transpose() * torque;
-  M.noalias() += mass * b.Jv.transpose() * b.Jv + b.Jw.transpose() * b.I * b.Jw;
+  const Eigen::Vector3d torque = b.I.lazyProduct(b.e) + b.w.cross(b.I.lazyProduct(b.w));
+  const Matrix32 IJw = b.I.lazyProduct(b.Jw);
+  F.noalias() += b.Jv.transpose().lazyProduct(mass * (b.a - gravity)) + b.Jw.transpose().lazyProduct(torque);
+  M.noalias() += mass * b.Jv.transpose().lazyProduct(b.Jv) + b.Jw.transpose().lazyProduct(IJw);
 }
 
 // Body swinging with an actuator line A→B of length s: u = (B − A)/s; ω = u × u̇ (no spin), I = I_t(1 − uuᵀ).
@@ -260,8 +301,8 @@ void rocker_body(const Eigen::Vector3d& A, const Jet& c, const Jet& s, const Roc
 
 enum class Level { kJacobians, kMotion, kDynamics };
 
-// The Jet path: pose, Jacobians, motion and (optionally) dynamics, in one pass sharing every intermediate.
-Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Vector2& s_dot,
+// The Jet path (test oracle): pose, Jacobians, motion and dynamics by Taylor arithmetic through the chain.
+Status evaluate_jet(const Mechanism& m, MechanismData& d, const Vector2& s, const Vector2& s_dot,
                 const Vector2& s_ddot, Level level) {
   if (!s.allFinite() || !s_dot.allFinite() || !s_ddot.allFinite()) return Status::kNonFiniteInput;
   const Jet s1(s.x(), 1.0, 0.0, s_dot.x(), s_ddot.x());
@@ -270,7 +311,7 @@ Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Ve
   const Status st = solve_chain(m, s1, s4, c);
   if (st != Status::kOk) return st;
   d.s = s;
-  write_pose(c, d);
+  write_pose(c, d, false);
 
   // Angular velocity: R = Rx(roll)·Ry(pitch) ⇒ ω = roll˙·x_r + pitch˙·y_p.
   // roll˙ = y_p × y_p˙ (planar), pitch˙ = cos p·(sin p)˙ − sin p·(cos p)˙.
@@ -332,6 +373,258 @@ Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Ve
   return Status::kOk;
 }
 
+
+// ======================================================================================================
+// Analytic rate analysis: the hot path. The loop-closure equations of the chain, differentiated once
+// (velocities, linear in ṡ) and twice (accelerations) by hand; docs/kinematics.md derives each line. The
+// Jet path above computes the same quantities by Taylor arithmetic and is kept as the tests' oracle.
+// ======================================================================================================
+using P2 = Eigen::Vector2d;  // planar (y, z) in the four-bar plane
+P2 perp(const P2& v) { return {-v.y(), v.x()}; }  // x_r × v
+double cross2(const P2& a, const P2& b) { return a.x() * b.y() - a.y() * b.x(); }
+Vector3 lift3(const P2& v) { return {0.0, v.x(), v.y()}; }
+P2 planar(const V2<double>& v) { return {v.y, v.z}; }
+
+// Position-level quantities the rate analysis needs.
+struct Geometry {
+  P2 c;           // C4 − A2 (rocker 2's lever)
+  P2 u4;          // unit vector A4→C4
+  double s4, k2;  // k2 = u4·(x_r × c): ṡ4 = k2·θ̇2 (the paper's r2)
+  P2 b2v, b3v;    // B2 − A2, B3 − A3
+  P2 e;           // B2 − B3 (coupler)
+  double k3;      // e·(x_r × b3v): rigidity of the coupler gives θ̇3
+  double b23sq;   // |B2B3|²
+  Vector3 yp, zr; // y_p and z' = x_r × y_p
+  Vector3 r1;     // B1 − O_p
+  Vector3 u1;     // unit vector A1→B1
+  double s1, k1;  // k1 = u1·(y_p × r1): ṡ1 = k1·ṗ + (terms of the four-bar)
+  double t_roll;  // u1·(x_r × r1)
+  double inv_k1, inv_k2, inv_k3, inv_s1, inv_s4, inv_b23sq;  // reciprocals, so the rates only multiply
+};
+
+// Velocity level, for one ṡ (each quantity is linear in ṡ).
+struct Rates {
+  double w2, w3, roll, pitch;  // rocker rates θ̇2, θ̇3; roll˙; pitch˙ (about y_p)
+  P2 c4, b2, b3;               // Ċ4, Ḃ2, Ḃ3
+  Vector3 v_op, omega, b1;     // v(O_p), ω_p, Ḃ1
+};
+
+struct Accels {
+  double a2, a3, roll, pitch;  // θ̈2, θ̈3, roll¨, pitch¨
+  P2 c4, b2, b3;               // C̈4, B̈2, B̈3
+  Vector3 a_op, eps, b1;       // a(O_p), ε_p, B̈1
+};
+
+Geometry geometry(const Mechanism& m, const Chain<double>& c, const Vector2& s) {
+  const Mechanism::Planar& pl = m.planar();
+  Geometry g;
+  g.c = planar(c.c4) - pl.a2;
+  g.s4 = s.y();
+  g.u4 = (planar(c.c4) - pl.a4) * (1.0 / g.s4);
+  g.k2 = g.u4.dot(perp(g.c));
+  g.b2v = planar(c.b2) - pl.a2;
+  g.b3v = planar(c.b3) - pl.a3;
+  g.e = planar(c.b2) - planar(c.b3);
+  g.k3 = g.e.dot(perp(g.b3v));
+  g.b23sq = pl.b23 * pl.b23;
+  g.yp = lift3(planar(c.yp));
+  g.zr = Vector3(0.0, -c.yp.z, c.yp.y);
+  const Vector3 b1(c.b1.x, c.b1.y, c.b1.z);
+  g.r1 = b1 - lift3(planar(c.op));
+  g.s1 = s.x();
+  g.u1 = (b1 - m.a1()) * (1.0 / g.s1);
+  g.k1 = g.u1.dot(g.yp.cross(g.r1));
+  g.t_roll = g.u1.dot(Vector3::UnitX().cross(g.r1));
+  g.inv_k1 = 1.0 / g.k1;
+  g.inv_k2 = 1.0 / g.k2;
+  g.inv_k3 = 1.0 / g.k3;
+  g.inv_s1 = 1.0 / g.s1;
+  g.inv_s4 = 1.0 / g.s4;
+  g.inv_b23sq = 1.0 / g.b23sq;
+  return g;
+}
+
+// Rates produced by ṡ4 = 1 alone (the four-bar moves; actuator 1 holds its length).
+Rates rates_s4(const Geometry& g) {
+  Rates r;
+  r.w2 = g.inv_k2;                           // ṡ4 = u4·Ċ4, Ċ4 = θ̇2·(x_r × c)
+  r.c4 = r.w2 * perp(g.c);
+  r.b2 = r.w2 * perp(g.b2v);
+  r.w3 = g.e.dot(r.b2) * g.inv_k3;           // e·(Ḃ2 − Ḃ3) = 0
+  r.b3 = r.w3 * perp(g.b3v);
+  r.roll = cross2(g.e, r.b2 - r.b3) * g.inv_b23sq;
+  r.v_op = lift3(0.5 * (r.b2 + r.b3));
+  r.pitch = -(g.u1.dot(r.v_op) + r.roll * g.t_roll) * g.inv_k1;  // ṡ1 = u1·(v_op + ω × r1) = 0
+  r.omega = r.roll * Vector3::UnitX() + r.pitch * g.yp;
+  r.b1 = r.v_op + r.omega.cross(g.r1);
+  return r;
+}
+
+// Rates produced by ṡ1 = 1 alone: the four-bar is still, the platform turns about y_p (h1 ∥ y_p in (3.2)).
+Rates rates_s1(const Geometry& g) {
+  Rates r;
+  r.w2 = r.w3 = r.roll = 0.0;
+  r.c4 = r.b2 = r.b3 = P2::Zero();
+  r.v_op = Vector3::Zero();
+  r.pitch = g.inv_k1;
+  r.omega = r.pitch * g.yp;
+  r.b1 = r.omega.cross(g.r1);
+  return r;
+}
+
+// Rates for any ṡ: they are linear in ṡ.
+Rates combine(const Rates& r1, const Rates& r4, const Vector2& sd) {
+  Rates r;
+  r.w2 = sd.y() * r4.w2;
+  r.w3 = sd.y() * r4.w3;
+  r.roll = sd.y() * r4.roll;
+  r.pitch = sd.x() * r1.pitch + sd.y() * r4.pitch;
+  r.c4 = sd.y() * r4.c4;
+  r.b2 = sd.y() * r4.b2;
+  r.b3 = sd.y() * r4.b3;
+  r.v_op = sd.y() * r4.v_op;
+  r.omega = sd.x() * r1.omega + sd.y() * r4.omega;
+  r.b1 = sd.x() * r1.b1 + sd.y() * r4.b1;
+  return r;
+}
+
+Accels accels(const Geometry& g, const Rates& v, const Vector2& sd, const Vector2& sdd) {
+  Accels a;
+  const double w2sq = v.w2 * v.w2, w3sq = v.w3 * v.w3;
+  // s̈4 = u4·C̈4 + (|Ċ4|² − ṡ4²)/s4 with C̈4 = θ̈2·(x_r × c) − θ̇2²·c
+  a.a2 = (sdd.y() + w2sq * g.u4.dot(g.c) - (v.c4.squaredNorm() - sd.y() * sd.y()) * g.inv_s4) * g.inv_k2;
+  a.c4 = a.a2 * perp(g.c) - w2sq * g.c;
+  a.b2 = a.a2 * perp(g.b2v) - w2sq * g.b2v;
+  // coupler rigidity differentiated twice: e·ë + |ė|² = 0
+  const P2 ed = v.b2 - v.b3;
+  a.a3 = (g.e.dot(a.b2) + w3sq * g.e.dot(g.b3v) + ed.squaredNorm()) * g.inv_k3;
+  a.b3 = a.a3 * perp(g.b3v) - w3sq * g.b3v;
+  a.roll = cross2(g.e, a.b2 - a.b3) * g.inv_b23sq;
+  a.a_op = lift3(0.5 * (a.b2 + a.b3));
+  // ε = roll¨·x_r + pitch¨·y_p + pitch˙·roll˙·z';  B̈1 = a_op + ε × r1 + ω × (ω × r1);
+  // s̈1 = u1·B̈1 + (|Ḃ1|² − ṡ1²)/s1, solved for pitch¨.
+  const Vector3 eps_known = a.roll * Vector3::UnitX() + (v.pitch * v.roll) * g.zr;
+  const Vector3 b1_known = a.a_op + eps_known.cross(g.r1) + v.omega.cross(v.omega.cross(g.r1));
+  a.pitch = (sdd.x() - (v.b1.squaredNorm() - sd.x() * sd.x()) * g.inv_s1 - g.u1.dot(b1_known)) * g.inv_k1;
+  a.eps = eps_known + a.pitch * g.yp;
+  a.b1 = b1_known + a.pitch * g.yp.cross(g.r1);
+  return a;
+}
+
+// Body on a rocker pivoting about x_r through A: rotation (cos, sin) from the middle, rate w, acceleration al.
+BodyMotion rocker_motion(const Eigen::Vector3d& A, const Vector2& cs, double w, double al, const RowVector2& J,
+                         const RockerBodyParams& p) {
+  const P2 r0(p.com_m.y() - A.y(), p.com_m.z() - A.z());
+  const P2 q(cs.x() * r0.x() - cs.y() * r0.y(), cs.y() * r0.x() + cs.x() * r0.y());  // com − A, now
+  Eigen::Matrix3d Rx = Eigen::Matrix3d::Identity();
+  Rx(1, 1) = cs.x();
+  Rx(1, 2) = -cs.y();
+  Rx(2, 1) = cs.y();
+  Rx(2, 2) = cs.x();
+  BodyMotion b;
+  b.Jv = lift3(perp(q)) * J;
+  b.a = lift3(al * perp(q) - w * w * q);
+  b.Jw.setZero();
+  b.Jw.row(0) = J;
+  b.w = Vector3(w, 0, 0);
+  b.e = Vector3(al, 0, 0);
+  b.I = Rx * p.inertia_kgm2 * Rx.transpose();
+  return b;
+}
+
+// Body on an actuator line from the fixed joint A to the moving joint B (length s).
+BodyMotion actuator_motion(const Vector3& A, const Vector3& B, const Matrix32& JB, const Vector3& Bd,
+                           const Vector3& Bdd, int slot, double s, double sd, double sdd,
+                           const ActuatorBodyParams& p, bool piston) {
+  const Vector3 u = (B - A) / s;
+  Matrix32 Ju = JB;
+  Ju.col(slot) -= u;
+  Ju /= s;                                        // ∂u/∂s = (∂B/∂s − e_slot·u)/s
+  const Vector3 ud = (Bd - sd * u) / s;
+  const Vector3 udd = (Bdd - sdd * u - 2.0 * sd * ud) / s;
+  BodyMotion b;
+  b.Jv = piston ? Matrix32(JB - p.com_offset_m * Ju) : Matrix32(p.com_offset_m * Ju);
+  b.a = piston ? Vector3(Bdd - p.com_offset_m * udd) : Vector3(p.com_offset_m * udd);
+  b.Jw.col(0) = u.cross(Ju.col(0));
+  b.Jw.col(1) = u.cross(Ju.col(1));
+  b.w = u.cross(ud);
+  b.e = u.cross(udd);
+  b.I = p.transverse_inertia_kgm2 * (Eigen::Matrix3d::Identity() - u * u.transpose());
+  return b;
+}
+
+Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Vector2& s_dot,
+                const Vector2& s_ddot, Level level) {
+  if (!s.allFinite() || !s_dot.allFinite() || !s_ddot.allFinite()) return Status::kNonFiniteInput;
+  Chain<double> c;
+  const Status st = solve_chain(m, s.x(), s.y(), c);
+  if (st != Status::kOk) return st;
+  d.s = s;
+  write_pose(c, d, false);
+  const Geometry g = geometry(m, c, s);
+  if (!(std::abs(g.k1) > 0.0) || !(std::abs(g.k2) > 0.0) || !(std::abs(g.k3) > 0.0)) return Status::kSingular;
+  const Rates r1 = rates_s1(g), r4 = rates_s4(g);
+  const Vector3 rk = d.R * m.params().platform_com_m;  // O_p→O_k, base frame
+  d.J_omega << r1.omega, r4.omega;
+  d.J_origin << r1.v_op, r4.v_op;
+  d.J_com << r1.v_op + r1.omega.cross(rk), r4.v_op + r4.omega.cross(rk);
+  d.J_rocker2 = RowVector2(r1.w2, r4.w2);
+  d.J_rocker3 = RowVector2(r1.w3, r4.w3);
+  if (level == Level::kJacobians) return Status::kOk;
+
+  const Rates v = combine(r1, r4, s_dot);
+  const Accels a = accels(g, v, s_dot, s_ddot);
+  d.s_dot = s_dot;
+  d.s_ddot = s_ddot;
+  d.omega = v.omega;
+  d.epsilon = a.eps;
+  d.v_origin = v.v_op;
+  d.a_origin = a.a_op;
+  d.v_com = v.v_op + v.omega.cross(rk);
+  d.a_com = a.a_op + a.eps.cross(rk) + v.omega.cross(v.omega.cross(rk));
+  if (level == Level::kMotion) return Status::kOk;
+
+  const MechanismParams& p = m.params();
+  const Vector3 gravity(0.0, 0.0, -p.gravity_mps2);
+  Vector2 F = Vector2::Zero();
+  Matrix2 M = Matrix2::Zero();
+  {
+    // Platform, with its rotation written in platform axes (I is constant there): ω_p = Rᵀω, ε_p = Rᵀε.
+    const Matrix32 Jw_p = d.R.transpose() * d.J_omega;
+    const Vector3 w_p = d.R.transpose() * d.omega, e_p = d.R.transpose() * d.epsilon;
+    const Matrix3& I = p.platform_inertia_kgm2;
+    const double mass = p.platform_mass_kg;
+    const Matrix32 IJw = I.lazyProduct(Jw_p);
+    F.noalias() += d.J_com.transpose().lazyProduct(mass * (d.a_com - gravity)) +
+                   Jw_p.transpose().lazyProduct(I.lazyProduct(e_p) + w_p.cross(I.lazyProduct(w_p)));
+    M.noalias() += mass * d.J_com.transpose().lazyProduct(d.J_com) + Jw_p.transpose().lazyProduct(IJw);
+  }
+  if (p.rocker2.mass_kg > 0)
+    accumulate(rocker_motion(p.A2, d.rocker2_cs, v.w2, a.a2, d.J_rocker2, p.rocker2), p.rocker2.mass_kg, gravity, F, M);
+  if (p.rocker3.mass_kg > 0)
+    accumulate(rocker_motion(p.A3, d.rocker3_cs, v.w3, a.a3, d.J_rocker3, p.rocker3), p.rocker3.mass_kg, gravity, F, M);
+  if (p.cylinder1.mass_kg > 0 || p.piston1.mass_kg > 0) {
+    Matrix32 JB;
+    JB << r1.b1, r4.b1;
+    for (const auto& [body, piston] : {std::pair{&p.cylinder1, false}, std::pair{&p.piston1, true}})
+      if (body->mass_kg > 0)
+        accumulate(actuator_motion(p.A1, d.B1, JB, v.b1, a.b1, 0, s.x(), s_dot.x(), s_ddot.x(), *body, piston),
+                   body->mass_kg, gravity, F, M);
+  }
+  if (p.cylinder4.mass_kg > 0 || p.piston4.mass_kg > 0) {
+    Matrix32 JB;
+    JB << lift3(r1.c4), lift3(r4.c4);
+    for (const auto& [body, piston] : {std::pair{&p.cylinder4, false}, std::pair{&p.piston4, true}})
+      if (body->mass_kg > 0)
+        accumulate(actuator_motion(p.A4, d.C4, JB, lift3(v.c4), lift3(a.c4), 1, s.y(), s_dot.y(), s_ddot.y(), *body,
+                                   piston),
+                   body->mass_kg, gravity, F, M);
+  }
+  d.F = F;
+  d.M = 0.5 * (M + M.transpose());
+  return Status::kOk;
+}
+
 }  // namespace
 
 // ======================================================================================================
@@ -344,7 +637,7 @@ Status forward(const Mechanism& model, MechanismData& data, const Vector2& s) no
   const Status st = solve_chain(model, s.x(), s.y(), c);
   if (st != Status::kOk) return st;
   data.s = s;
-  write_pose(c, data);
+  write_pose(c, data, true);
   return Status::kOk;
 }
 
@@ -360,8 +653,7 @@ Status inverse(const Mechanism& model, MechanismData& data, double roll_rad, dou
   V2<double> b2{0, 0};
   if (!triangle(a2, a3 + scale(g.b23, e), g.d2, g.d3, g.side_b2_ik, b2)) return Status::kPoseNotReachable;
   const V2<double> r0 = b2_0 - a2, r = b2 - a2;
-  const double k = 1.0 / (g.d2 * g.d2);
-  const double c2 = dot(r0, r) * k, s2 = cross(r0, r) * k;
+  const double c2 = dot(r0, r) * g.inv_d2sq, s2 = cross(r0, r) * g.inv_d2sq;
   const V2<double> c4 = a2 + rotate(c2, s2, c4_0 - a2);
   // The pose must be on the branch the forward problem follows: C4 on the same side of A2→A4 as in the
   // middle position (else actuator 4 would have to pass through its dead point to get there).
@@ -392,9 +684,9 @@ Status inverse(const Mechanism& model, MechanismData& data, double roll_rad, dou
   data.B2 = {0.0, b2.y, b2.z};
   data.B3 = {0.0, b3.y, b3.z};
   data.C4 = {0.0, c4.y, c4.z};
-  data.rocker2_rad = std::atan2(s2, c2);
+  data.rocker2_cs = Vector2(c2, s2);
   const V2<double> r3_0{g.b3_0.x() - a3.y, g.b3_0.y() - a3.z}, r3 = b3 - a3;
-  data.rocker3_rad = std::atan2(cross(r3_0, r3), dot(r3_0, r3));
+  data.rocker3_cs = Vector2(dot(r3_0, r3) * g.inv_d3sq, cross(r3_0, r3) * g.inv_d3sq);
   return Status::kOk;
 }
 
@@ -445,6 +737,20 @@ Status inverse_velocity(const Mechanism& model, MechanismData& data, const Vecto
   data.s_dot = A.inverse() * omega_xy;
   return Status::kOk;
 }
+
+namespace oracle {
+Status jacobians(const Mechanism& model, MechanismData& data, const Vector2& s) noexcept {
+  return evaluate_jet(model, data, s, Vector2::Zero(), Vector2::Zero(), Level::kJacobians);
+}
+Status motion(const Mechanism& model, MechanismData& data, const Vector2& s, const Vector2& s_dot,
+              const Vector2& s_ddot) noexcept {
+  return evaluate_jet(model, data, s, s_dot, s_ddot, Level::kMotion);
+}
+Status inverse_dynamics(const Mechanism& model, MechanismData& data, const Vector2& s, const Vector2& s_dot,
+                        const Vector2& s_ddot) noexcept {
+  return evaluate_jet(model, data, s, s_dot, s_ddot, Level::kDynamics);
+}
+}  // namespace oracle
 
 Matrix32 point_jacobian(const MechanismData& data, const Vector3& r_p) noexcept {
   const Vector3 r = data.R * r_p;
@@ -609,6 +915,12 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
   g.d2 = d2;
   g.d3 = d3;
   g.b23 = b23v.norm();
+  g.inv_c2sq = 1.0 / (c2 * c2);
+  g.inv_d2sq = 1.0 / (d2 * d2);
+  g.inv_d3sq = 1.0 / (d3 * d3);
+  g.inv_b23 = 1.0 / g.b23;
+  g.l24sq = (g.a4 - g.a2).squaredNorm();
+  g.inv_l24sq = 1.0 / g.l24sq;
   g.side_c4 = cross2(g.a4 - g.a2, g.c4_0 - g.a2) > 0 ? 1.0 : -1.0;
   const double side_b3 = cross2(g.a3 - g.b2_0, g.b3_0 - g.b2_0);
   const Eigen::Vector2d q_ik = g.a3 + (g.b2_0 - g.b3_0);

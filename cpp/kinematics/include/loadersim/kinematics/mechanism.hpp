@@ -16,6 +16,7 @@
 #pragma once
 
 #include <Eigen/Core>
+#include <cmath>
 #include <cstdint>
 #include <string>
 
@@ -60,6 +61,8 @@ class Mechanism {
     Eigen::Vector2d b2_0, b3_0;    // B2, B3 in the middle position, m
     Eigen::Vector2d c4_0;          // C4 in the middle position, m
     double c2 = 0, d2 = 0, d3 = 0, b23 = 0;  // |A2C4|, |A2B2|, |A3B3|, |B2B3|, m
+    double inv_c2sq = 0, inv_d2sq = 0, inv_d3sq = 0, inv_b23 = 0;  // their reciprocals (squares), 1/m², 1/m
+    double l24sq = 0, inv_l24sq = 0;  // |A2A4|² and its reciprocal (the fixed side of triangle A2-A4-C4)
     double side_c4 = 1;    // branch: side of line A2→A4 on which C4 lies (+1 left, −1 right)
     double side_b3 = 1;    // branch: side of line B2→A3 on which B3 lies
     double side_b2_ik = 1; // branch of the inverse problem: side of line A2→(A3 + b23·e) on which B2 lies
@@ -83,8 +86,10 @@ class Mechanism {
 
 /// Every result of the algorithms, preallocated (MuJoCo's mjData). Fields carry units and shapes.
 struct MechanismData {
-  // ---- position level: forward / inverse ----
+  // ---- position level: filled by every call ----
   Vector2 s = Vector2::Zero();           // actuator lengths (s1, s4) (2), m
+  // The angles are filled by forward() and inverse() only; the rate and dynamics calls set them to NaN
+  // ("not computed here": two atan2 would cost a fifth of the servo step). Take them from R if needed.
   double roll_rad = 0;                   // rotation about x_r
   double pitch_rad = 0;                  // rotation about y_p
   Matrix3 R = Matrix3::Identity();       // orientation (3.1): columns x_p, y_p, z_p in the base frame
@@ -93,8 +98,8 @@ struct MechanismData {
   Vector3 B2 = Vector3::Zero();
   Vector3 B3 = Vector3::Zero();
   Vector3 C4 = Vector3::Zero();
-  double rocker2_rad = 0;                // rocker rotations from the middle position, about +x_r
-  double rocker3_rad = 0;
+  Vector2 rocker2_cs = Vector2(1, 0);    // rocker rotations from the middle position about +x_r, as
+  Vector2 rocker3_cs = Vector2(1, 0);    //   (cos, sin); the angle is rotation_angle(rocker2_cs), rad
 
   // ---- velocity level: jacobians / motion / dynamics ----
   Matrix32 J_omega = Matrix32::Zero();   // ω_p = J_omega·ṡ (3.2), base frame (3x2), rad/m
@@ -118,6 +123,9 @@ struct MechanismData {
   Vector2 F = Vector2::Zero();           // actuator forces (2), N, positive extends
   Vector2 bias = Vector2::Zero();        // forces at s̈ = 0: gravity + velocity terms (2), N
 };
+
+/// Angle (rad) of a rotation stored as (cos, sin).
+inline double rotation_angle(const Vector2& cos_sin) noexcept { return std::atan2(cos_sin.y(), cos_sin.x()); }
 
 // ---- Algorithms. All real-time safe: noexcept, no allocation, no I/O. ------------------------------------
 
