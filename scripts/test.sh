@@ -14,6 +14,9 @@ cmake --build "$BUILD" -j "$(nproc)"
 log "C++ tests (ctest)"
 ctest --test-dir "$BUILD" --output-on-failure -j "$(nproc)"
 
-log "Python tests (pytest)"
+log "Python lint (ruff)"
 cd "$ROOT"
+"$VENV/bin/ruff" check python tests/python
+
+log "Python tests (pytest)"
 "$PY" -m pytest -q tests/python

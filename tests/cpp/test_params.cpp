@@ -4,6 +4,7 @@
 
 #include <cmath>
 #include <limits>
+#include <ostream>
 
 #include "loadersim/kinematics/mechanism.hpp"
 #include "test_helpers.hpp"
@@ -91,6 +92,8 @@ const Refusal kRefusals[] = {
     {"GravityNaN", [](MechanismParams& p) { p.gravity_mps2 = std::numeric_limits<double>::quiet_NaN(); },
      "mechanism.gravity_mps2"},
 };
+
+void PrintTo(const Refusal& r, std::ostream* os) { *os << r.name; }
 
 class ParamRefusal : public ::testing::TestWithParam<Refusal> {};
 

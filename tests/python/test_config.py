@@ -12,8 +12,20 @@ from loadersim.config import ConfigFileError
 
 
 def _params_equal(a, b):
-    for name in ("A1", "B1", "A2", "A3", "B2", "B3", "C4", "A4", "platform_com_m", "platform_inertia_kgm2",
-                 "end_stop_min_m", "end_stop_max_m"):
+    for name in (
+        "A1",
+        "B1",
+        "A2",
+        "A3",
+        "B2",
+        "B3",
+        "C4",
+        "A4",
+        "platform_com_m",
+        "platform_inertia_kgm2",
+        "end_stop_min_m",
+        "end_stop_max_m",
+    ):
         np.testing.assert_allclose(getattr(a, name), getattr(b, name), rtol=0, atol=1e-15, err_msg=name)
     for name in ("platform_mass_kg", "gravity_mps2", "workspace_roll_max_rad", "workspace_pitch_max_rad"):
         assert getattr(a, name) == pytest.approx(getattr(b, name), abs=1e-15), name
@@ -57,35 +69,74 @@ def test_optional_moving_parts_are_read(tmp_path):
 
 BAD = [
     # (description, file text, expected line, expected field, message fragment)
-    ("not planar", "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\nA2 = [0.0, 0.18, 0.45]\n"
-     "A3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
-     "C4 = [0.03, 0.0921579736, 0.6296768722]\nA4 = [0.0, 0.5921579736, 0.6296768722]\n",
-     8, "mechanism.points.C4", "four-bar plane"),
-    ("C4 on the rocker axis", "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\n"
-     "A2 = [0.0, 0.18, 0.45]\nA3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
-     "C4 = [0.0, 0.18, 0.45]\nA4 = [0.0, 0.68, 0.45]\n", 8, "mechanism.points.C4", "lever rigid with rocker 2"),
+    (
+        "not planar",
+        "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\nA2 = [0.0, 0.18, 0.45]\n"
+        "A3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
+        "C4 = [0.03, 0.0921579736, 0.6296768722]\nA4 = [0.0, 0.5921579736, 0.6296768722]\n",
+        8,
+        "mechanism.points.C4",
+        "four-bar plane",
+    ),
+    (
+        "C4 on the rocker axis",
+        "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\n"
+        "A2 = [0.0, 0.18, 0.45]\nA3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
+        "C4 = [0.0, 0.18, 0.45]\nA4 = [0.0, 0.68, 0.45]\n",
+        8,
+        "mechanism.points.C4",
+        "lever rigid with rocker 2",
+    ),
     ("missing point", "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\n", 1, "mechanism.points.B1", "missing"),
     ("negative mass", "[mechanism.platform]\nmass_kg = -1.0\n", 2, "mechanism.platform.mass_kg", "positive"),
-    ("non-SPD inertia", "[mechanism.platform]\ninertia_kgm2 = [[45, 0, 0], [0, 40, 0], [0, 0, -35]]\n",
-     2, "mechanism.platform.inertia_kgm2", "positive definite"),
-    ("asymmetric inertia", "[mechanism.platform]\ninertia_kgm2 = [[45, 1, 0], [0, 40, 0], [0, 0, 35]]\n",
-     2, "mechanism.platform.inertia_kgm2", "not symmetric"),
-    ("text for a number", '[mechanism.platform]\nmass_kg = "heavy"\n', 2, "mechanism.platform.mass_kg",
-     "expected a number"),
-    ("short vector", "[mechanism.platform]\ncom_m = [0.0, 0.45]\n", 2, "mechanism.platform.com_m",
-     "list of 3 numbers"),
+    (
+        "non-SPD inertia",
+        "[mechanism.platform]\ninertia_kgm2 = [[45, 0, 0], [0, 40, 0], [0, 0, -35]]\n",
+        2,
+        "mechanism.platform.inertia_kgm2",
+        "positive definite",
+    ),
+    (
+        "asymmetric inertia",
+        "[mechanism.platform]\ninertia_kgm2 = [[45, 1, 0], [0, 40, 0], [0, 0, 35]]\n",
+        2,
+        "mechanism.platform.inertia_kgm2",
+        "not symmetric",
+    ),
+    (
+        "text for a number",
+        '[mechanism.platform]\nmass_kg = "heavy"\n',
+        2,
+        "mechanism.platform.mass_kg",
+        "expected a number",
+    ),
+    ("short vector", "[mechanism.platform]\ncom_m = [0.0, 0.45]\n", 2, "mechanism.platform.com_m", "list of 3 numbers"),
     ("unknown key", "[mechanism.platform]\nmas_kg = 300.0\n", 2, "mechanism.platform.mas_kg", "unknown key"),
     ("unknown table", "[mechanism.rocker4]\nmass_kg = 1.0\n", None, "mechanism.rocker4", "unknown key"),
-    ("end stops too short", "[mechanism.actuators]\ns1_end_stops_m = [0.47, 0.62]\n", 2,
-     "mechanism.actuators.s1_end_stops_m", "does not enclose the workspace"),
-    ("stroke into a singular border", "[mechanism.actuators]\ns1_end_stops_m = [0.36, 0.62]\n", 1,
-     "mechanism.actuators", "singular"),
-    ("workspace too large", "[mechanism.workspace]\nroll_max_deg = 60.0\n", 1, "mechanism.workspace",
-     "not reachable"),
-    ("inconsistent lengths", "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\n"
-     "A2 = [0.0, 0.18, 0.45]\nA3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
-     "C4 = [0.0, 0.0921579736, 0.6296768722]\nA4 = [0.0, 0.2921579736, 0.6296768722]\n",
-     None, "mechanism.actuators.s4_end_stops_m", r"does not enclose the workspace, which needs \[0.16"),
+    (
+        "end stops too short",
+        "[mechanism.actuators]\ns1_end_stops_m = [0.47, 0.62]\n",
+        2,
+        "mechanism.actuators.s1_end_stops_m",
+        "does not enclose the workspace",
+    ),
+    (
+        "stroke into a singular border",
+        "[mechanism.actuators]\ns1_end_stops_m = [0.36, 0.62]\n",
+        1,
+        "mechanism.actuators",
+        "singular",
+    ),
+    ("workspace too large", "[mechanism.workspace]\nroll_max_deg = 60.0\n", 1, "mechanism.workspace", "not reachable"),
+    (
+        "inconsistent lengths",
+        "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\nB1 = [-0.45, 0.0, 0.0]\n"
+        "A2 = [0.0, 0.18, 0.45]\nA3 = [0.0, -0.18, 0.45]\nB2 = [0.0, 0.40, 0.0]\nB3 = [0.0, -0.40, 0.0]\n"
+        "C4 = [0.0, 0.0921579736, 0.6296768722]\nA4 = [0.0, 0.2921579736, 0.6296768722]\n",
+        None,
+        "mechanism.actuators.s4_end_stops_m",
+        r"does not enclose the workspace, which needs \[0.16",
+    ),
     ("no mechanism table", "[hydraulics]\nx = 1\n", None, None, "no \\[mechanism\\] table"),
     ("not TOML", "[mechanism\nmass = 1\n", None, None, "not valid TOML"),
 ]

@@ -16,10 +16,11 @@ from __future__ import annotations
 
 import math
 import re
-import tomllib
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
+
+import tomllib
 
 from . import _core
 

@@ -29,9 +29,11 @@ def _outline(points_2d: np.ndarray) -> np.ndarray:
     def half(seq):
         out: list[tuple[float, float]] = []
         for p in seq:
-            while len(out) >= 2 and (
-                (out[-1][0] - out[-2][0]) * (p[1] - out[-2][1]) - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0])
-            ) <= 0:
+            while (
+                len(out) >= 2
+                and ((out[-1][0] - out[-2][0]) * (p[1] - out[-2][1]) - (out[-1][1] - out[-2][1]) * (p[0] - out[-2][0]))
+                <= 0
+            ):
                 out.pop()
             out.append(p)
         return out
@@ -58,7 +60,8 @@ def draw_poses(mech: Mechanism, poses: list[tuple[str, float, float]], path: str
         j = mech.joints(s)
         world_box = pose.origin + box @ pose.R.T
         com = pose.origin + pose.R @ mech.com
-        title = f"{name}\nroll {math.degrees(roll):+.1f}°, pitch {math.degrees(pitch):+.1f}°\ns = ({s[0]:.4f}, {s[1]:.4f}) m"
+        angles = f"roll {math.degrees(roll):+.1f}°, pitch {math.degrees(pitch):+.1f}°"
+        title = f"{name}\n{angles}\ns = ({s[0]:.4f}, {s[1]:.4f}) m"
 
         ax = axes[0, k]  # rear view, looking forward: y to the left, z up
         hull = _outline(world_box[:, 1:])
