@@ -11,6 +11,8 @@ VENV="${LOADERSIM_VENV:-$ROOT/.venv}"
 PYTHON="${PYTHON:-python3}"
 
 log() { printf '[loadersim] %s\n' "$*" >&2; }
+# pip, quiet, without the notices some machines' pip configuration prints for absent local indexes.
+pip_q() { "$PY" -m pip -q --disable-pip-version-check "$@" 2>&1 | { grep -v "is ignored: it is neither a file nor a directory" || true; }; }
 
 debs=("$@")
 # A venv needs ensurepip (Debian: python3-venv); the C++ extension needs Python.h (Debian: python3-dev).
@@ -45,6 +47,6 @@ export PATH="$VENV/bin:$PATH"
 # Build requirements come from pyproject.toml, so the list lives in one place; ninja so no make is needed.
 mapfile -t buildreqs < <("$PY" -c 'import tomllib;print("\n".join(tomllib.load(open("'"$ROOT"'/pyproject.toml","rb"))["build-system"]["requires"]))')
 log "installing build requirements"
-"$PY" -m pip install -q --disable-pip-version-check "${buildreqs[@]}" ninja
+pip_q install "${buildreqs[@]}" ninja
 log "building and installing loadersim (C++ core + Python package)"
-"$PY" -m pip install -q --disable-pip-version-check --no-build-isolation "$ROOT${LOADERSIM_EXTRAS:-}"
+pip_q install --no-build-isolation "$ROOT${LOADERSIM_EXTRAS:-}"

@@ -80,6 +80,8 @@ def format_table(rows: list[WorkspaceRow], mech: Mechanism) -> str:
         f"{'':<12}{'deg':>7}{'deg':>7}{'m':>9}{'m':>9}{'m':>9}{'m':>9}{'kg':>8}{'kg':>8}{'kg':>8}{'N':>9}{'N':>9}"
     )
     lines = [head]
+    # values at rounding level (e.g. 1e-13 kg) print as 0, not "-0.0"
+    rows = [WorkspaceRow(r.name, *(v if abs(v) > 1e-9 else 0.0 for v in list(asdict(r).values())[1:])) for r in rows]
     for r in rows:
         lines.append(
             f"{r.name:<12}{r.roll_deg:>7.2f}{r.pitch_deg:>7.2f}{r.s1_m:>9.5f}{r.s4_m:>9.5f}{r.sway_m:>9.4f}"
