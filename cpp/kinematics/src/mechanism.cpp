@@ -385,21 +385,22 @@ double cross2(const P2& a, const P2& b) { return a.x() * b.y() - a.y() * b.x(); 
 Vector3 lift3(const P2& v) { return {0.0, v.x(), v.y()}; }
 P2 planar(const V2<double>& v) { return {v.y, v.z}; }
 
-// Position-level quantities the rate analysis needs.
+// Position-level quantities the rate analysis needs. The actuator lines are kept unnormalised
+// (d = B − A, |d| = s) so that the analysis needs three divisions only.
 struct Geometry {
   P2 c;           // C4 − A2 (rocker 2's lever)
-  P2 u4;          // unit vector A4→C4
-  double s4, k2;  // k2 = u4·(x_r × c): ṡ4 = k2·θ̇2 (the paper's r2)
+  P2 d4;          // C4 − A4 (actuator 4's line, length s4)
+  double s4, K2;  // K2 = d4·(x_r × c): s4·ṡ4 = K2·θ̇2 (K2/s4 is the paper's r2)
   P2 b2v, b3v;    // B2 − A2, B3 − A3
   P2 e;           // B2 − B3 (coupler)
   double k3;      // e·(x_r × b3v): rigidity of the coupler gives θ̇3
-  double b23sq;   // |B2B3|²
+  double inv_b23sq;  // 1/|B2B3|²
   Vector3 yp, zr; // y_p and z' = x_r × y_p
   Vector3 r1;     // B1 − O_p
-  Vector3 u1;     // unit vector A1→B1
-  double s1, k1;  // k1 = u1·(y_p × r1): ṡ1 = k1·ṗ + (terms of the four-bar)
-  double t_roll;  // u1·(x_r × r1)
-  double inv_k1, inv_k2, inv_k3, inv_s1, inv_s4, inv_b23sq;  // reciprocals, so the rates only multiply
+  Vector3 d1;     // B1 − A1 (actuator 1's line, length s1)
+  double s1, K1;  // K1 = d1·(y_p × r1): s1·ṡ1 = K1·ṗ + (terms of the four-bar)
+  double T1;      // d1·(x_r × r1)
+  double inv_K1, inv_K2, inv_k3;  // the three divisions
 };
 
 // Velocity level, for one ṡ (each quantity is linear in ṡ).
@@ -420,41 +421,38 @@ Geometry geometry(const Mechanism& m, const Chain<double>& c, const Vector2& s) 
   Geometry g;
   g.c = planar(c.c4) - pl.a2;
   g.s4 = s.y();
-  g.u4 = (planar(c.c4) - pl.a4) * (1.0 / g.s4);
-  g.k2 = g.u4.dot(perp(g.c));
+  g.d4 = planar(c.c4) - pl.a4;
+  g.K2 = g.d4.dot(perp(g.c));
   g.b2v = planar(c.b2) - pl.a2;
   g.b3v = planar(c.b3) - pl.a3;
   g.e = planar(c.b2) - planar(c.b3);
   g.k3 = g.e.dot(perp(g.b3v));
-  g.b23sq = pl.b23 * pl.b23;
+  g.inv_b23sq = pl.inv_b23 * pl.inv_b23;
   g.yp = lift3(planar(c.yp));
   g.zr = Vector3(0.0, -c.yp.z, c.yp.y);
   const Vector3 b1(c.b1.x, c.b1.y, c.b1.z);
   g.r1 = b1 - lift3(planar(c.op));
   g.s1 = s.x();
-  g.u1 = (b1 - m.a1()) * (1.0 / g.s1);
-  g.k1 = g.u1.dot(g.yp.cross(g.r1));
-  g.t_roll = g.u1.dot(Vector3::UnitX().cross(g.r1));
-  g.inv_k1 = 1.0 / g.k1;
-  g.inv_k2 = 1.0 / g.k2;
+  g.d1 = b1 - m.a1();
+  g.K1 = g.d1.dot(g.yp.cross(g.r1));
+  g.T1 = g.d1.dot(Vector3::UnitX().cross(g.r1));
+  g.inv_K1 = 1.0 / g.K1;
+  g.inv_K2 = 1.0 / g.K2;
   g.inv_k3 = 1.0 / g.k3;
-  g.inv_s1 = 1.0 / g.s1;
-  g.inv_s4 = 1.0 / g.s4;
-  g.inv_b23sq = 1.0 / g.b23sq;
   return g;
 }
 
 // Rates produced by ṡ4 = 1 alone (the four-bar moves; actuator 1 holds its length).
 Rates rates_s4(const Geometry& g) {
   Rates r;
-  r.w2 = g.inv_k2;                           // ṡ4 = u4·Ċ4, Ċ4 = θ̇2·(x_r × c)
+  r.w2 = g.s4 * g.inv_K2;                    // s4·ṡ4 = d4·Ċ4, Ċ4 = θ̇2·(x_r × c)
   r.c4 = r.w2 * perp(g.c);
   r.b2 = r.w2 * perp(g.b2v);
   r.w3 = g.e.dot(r.b2) * g.inv_k3;           // e·(Ḃ2 − Ḃ3) = 0
   r.b3 = r.w3 * perp(g.b3v);
   r.roll = cross2(g.e, r.b2 - r.b3) * g.inv_b23sq;
   r.v_op = lift3(0.5 * (r.b2 + r.b3));
-  r.pitch = -(g.u1.dot(r.v_op) + r.roll * g.t_roll) * g.inv_k1;  // ṡ1 = u1·(v_op + ω × r1) = 0
+  r.pitch = -(g.d1.dot(r.v_op) + r.roll * g.T1) * g.inv_K1;  // s1·ṡ1 = d1·(v_op + ω × r1) = 0
   r.omega = r.roll * Vector3::UnitX() + r.pitch * g.yp;
   r.b1 = r.v_op + r.omega.cross(g.r1);
   return r;
@@ -466,7 +464,7 @@ Rates rates_s1(const Geometry& g) {
   r.w2 = r.w3 = r.roll = 0.0;
   r.c4 = r.b2 = r.b3 = P2::Zero();
   r.v_op = Vector3::Zero();
-  r.pitch = g.inv_k1;
+  r.pitch = g.s1 * g.inv_K1;
   r.omega = r.pitch * g.yp;
   r.b1 = r.omega.cross(g.r1);
   return r;
@@ -491,8 +489,8 @@ Rates combine(const Rates& r1, const Rates& r4, const Vector2& sd) {
 Accels accels(const Geometry& g, const Rates& v, const Vector2& sd, const Vector2& sdd) {
   Accels a;
   const double w2sq = v.w2 * v.w2, w3sq = v.w3 * v.w3;
-  // s̈4 = u4·C̈4 + (|Ċ4|² − ṡ4²)/s4 with C̈4 = θ̈2·(x_r × c) − θ̇2²·c
-  a.a2 = (sdd.y() + w2sq * g.u4.dot(g.c) - (v.c4.squaredNorm() - sd.y() * sd.y()) * g.inv_s4) * g.inv_k2;
+  // ½|d4|² = ½s4² differentiated twice: d4·C̈4 = s4·s̈4 + ṡ4² − |Ċ4|², with C̈4 = θ̈2·(x_r × c) − θ̇2²·c
+  a.a2 = (g.s4 * sdd.y() + sd.y() * sd.y() - v.c4.squaredNorm() + w2sq * g.d4.dot(g.c)) * g.inv_K2;
   a.c4 = a.a2 * perp(g.c) - w2sq * g.c;
   a.b2 = a.a2 * perp(g.b2v) - w2sq * g.b2v;
   // coupler rigidity differentiated twice: e·ë + |ė|² = 0
@@ -502,10 +500,10 @@ Accels accels(const Geometry& g, const Rates& v, const Vector2& sd, const Vector
   a.roll = cross2(g.e, a.b2 - a.b3) * g.inv_b23sq;
   a.a_op = lift3(0.5 * (a.b2 + a.b3));
   // ε = roll¨·x_r + pitch¨·y_p + pitch˙·roll˙·z';  B̈1 = a_op + ε × r1 + ω × (ω × r1);
-  // s̈1 = u1·B̈1 + (|Ḃ1|² − ṡ1²)/s1, solved for pitch¨.
+  // d1·B̈1 = s1·s̈1 + ṡ1² − |Ḃ1|², solved for pitch¨.
   const Vector3 eps_known = a.roll * Vector3::UnitX() + (v.pitch * v.roll) * g.zr;
   const Vector3 b1_known = a.a_op + eps_known.cross(g.r1) + v.omega.cross(v.omega.cross(g.r1));
-  a.pitch = (sdd.x() - (v.b1.squaredNorm() - sd.x() * sd.x()) * g.inv_s1 - g.u1.dot(b1_known)) * g.inv_k1;
+  a.pitch = (g.s1 * sdd.x() + sd.x() * sd.x() - v.b1.squaredNorm() - g.d1.dot(b1_known)) * g.inv_K1;
   a.eps = eps_known + a.pitch * g.yp;
   a.b1 = b1_known + a.pitch * g.yp.cross(g.r1);
   return a;
@@ -562,7 +560,7 @@ Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Ve
   d.s = s;
   write_pose(c, d, false);
   const Geometry g = geometry(m, c, s);
-  if (!(std::abs(g.k1) > 0.0) || !(std::abs(g.k2) > 0.0) || !(std::abs(g.k3) > 0.0)) return Status::kSingular;
+  if (!(std::abs(g.K1) > 0.0) || !(std::abs(g.K2) > 0.0) || !(std::abs(g.k3) > 0.0)) return Status::kSingular;
   const Rates r1 = rates_s1(g), r4 = rates_s4(g);
   const Vector3 rk = d.R * m.params().platform_com_m;  // O_p→O_k, base frame
   d.J_omega << r1.omega, r4.omega;
