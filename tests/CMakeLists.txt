@@ -18,4 +18,10 @@ add_test(NAME cmake_package_consumer
   COMMAND ${CMAKE_COMMAND}
     -DSOURCE_DIR=${PROJECT_SOURCE_DIR} -DBINARY_DIR=${PROJECT_BINARY_DIR}
     -DPREFIX_PATH=${LOADERSIM_CMEEL_PREFIX}
+    -DGENERATOR=${CMAKE_GENERATOR} -DMAKE_PROGRAM=${CMAKE_MAKE_PROGRAM}
     -P ${CMAKE_CURRENT_SOURCE_DIR}/consumer/run_consumer.cmake)
+
+# What the C++ library computes at fixed states, for the Python bindings' agreement test.
+add_executable(reference_dump cpp/reference_dump.cpp)
+target_link_libraries(reference_dump PRIVATE loadersim::kinematics loadersim_warnings)
+add_test(NAME reference_dump_runs COMMAND reference_dump)

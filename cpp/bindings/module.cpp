@@ -6,6 +6,7 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cmath>
 #include <sstream>
 #include <string>
 
@@ -27,7 +28,14 @@ const double* rows(const Array& a, py::ssize_t n, py::ssize_t k, const char* nam
     o << ")";
     throw py::value_error(o.str());
   }
-  return a.data();
+  const double* p = a.data();
+  for (py::ssize_t i = 0; i < n * k; ++i)
+    if (!std::isfinite(p[i])) {
+      std::ostringstream o;
+      o << name << ": sample " << i / k << " is not finite (" << p[i] << ")";
+      throw py::value_error(o.str());
+    }
+  return p;
 }
 
 py::ssize_t count(const Array& s) {
@@ -76,7 +84,7 @@ struct Model {
 };
 
 template <class Fn>
-Array per_sample(Model& m, const Array& s, std::vector<py::ssize_t> shape, Fn&& fn) {
+Array per_sample(const Array& s, std::vector<py::ssize_t> shape, Fn&& fn) {
   const py::ssize_t n = count(s);
   shape.insert(shape.begin(), n);
   Array out(shape);
@@ -173,7 +181,7 @@ PYBIND11_MODULE(_core, mod) {
       .def("joints",
            [](Model& m, const Array& s) {
              // (N, 4, 3): B1, B2, B3, C4 in the base frame, for drawings
-             return per_sample(m, s, {4, 3}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {4, 3}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
                const Status st = forward(m.model, data, si);
                const Vector3* pts[] = {&data.B1, &data.B2, &data.B3, &data.C4};
                for (int k = 0; k < 4; ++k)
@@ -217,7 +225,7 @@ PYBIND11_MODULE(_core, mod) {
       .def("angular_jacobian",
            [](Model& m, const Array& s, const std::string& frame) {
              const Frame f = frame_of(frame);
-             return per_sample(m, s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
                const Status st = jacobians(m.model, data, si);
                put(angular_jacobian(data, f), o);
                return st;
@@ -226,7 +234,7 @@ PYBIND11_MODULE(_core, mod) {
       .def("point_jacobian",
            [](Model& m, const Array& s, const Vector3& r_p) {
              if (!r_p.allFinite()) throw py::value_error("r_p must be finite");
-             return per_sample(m, s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {3, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
                const Status st = jacobians(m.model, data, si);
                put(point_jacobian(data, r_p), o);
                return st;
@@ -236,7 +244,7 @@ PYBIND11_MODULE(_core, mod) {
            [](Model& m, const Array& s, const Array& w, const std::string& frame) {
              const Frame f = frame_of(frame);
              const double* wp = rows(w, count(s), 2, "omega_xy");
-             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
                const Status st = inverse_velocity(m.model, data, si, v2(wp + 2 * i), f);
                o[0] = data.s_dot.x();
                o[1] = data.s_dot.y();
@@ -247,7 +255,7 @@ PYBIND11_MODULE(_core, mod) {
            [](Model& m, const Array& s, const Array& sd, const Array& sdd) {
              const double* a = rows(sd, count(s), 2, "s_dot");
              const double* b = rows(sdd, count(s), 2, "s_ddot");
-             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
                const Status st = inverse_dynamics(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
                o[0] = data.F.x();
                o[1] = data.F.y();
@@ -258,7 +266,7 @@ PYBIND11_MODULE(_core, mod) {
            [](Model& m, const Array& s, const Array& sd, const Array& F) {
              const double* a = rows(sd, count(s), 2, "s_dot");
              const double* b = rows(F, count(s), 2, "F");
-             return per_sample(m, s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {2}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
                const Status st = forward_dynamics(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
                o[0] = data.s_ddot.x();
                o[1] = data.s_ddot.y();
@@ -267,7 +275,7 @@ PYBIND11_MODULE(_core, mod) {
            })
       .def("mass_matrix",
            [](Model& m, const Array& s) {
-             return per_sample(m, s, {2, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {2, 2}, [&](py::ssize_t, const Vector2& si, double* o, MechanismData& data) {
                const Status st = inverse_dynamics(m.model, data, si, Vector2::Zero(), Vector2::Zero());
                o[0] = data.M(0, 0);
                o[1] = data.M(0, 1);
@@ -281,7 +289,7 @@ PYBIND11_MODULE(_core, mod) {
              // (N, 6, 3): omega, epsilon, v_origin, a_origin, v_com, a_com (base frame)
              const double* a = rows(sd, count(s), 2, "s_dot");
              const double* b = rows(sdd, count(s), 2, "s_ddot");
-             return per_sample(m, s, {6, 3}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
+             return per_sample(s, {6, 3}, [&](py::ssize_t i, const Vector2& si, double* o, MechanismData& data) {
                const Status st = motion(m.model, data, si, v2(a + 2 * i), v2(b + 2 * i));
                const Vector3* v[] = {&data.omega,    &data.epsilon, &data.v_origin,
                                      &data.a_origin, &data.v_com,   &data.a_com};

@@ -18,8 +18,8 @@ TEST(Allocation, TheCounterSeesAnAllocation) {
   EXPECT_GE(n, 2u);
 }
 
-TEST(Allocation, HotCallsDoNotAllocate) {
-  const Mechanism model;
+// Runs every hot call 10,000 times on `model`; returns the allocations counted.
+std::size_t allocations_in_hot_calls(const Mechanism& model) {
   MechanismData data;
   Vector2 acc = Vector2::Zero();
   std::size_t allocations = 0;
@@ -44,8 +44,26 @@ TEST(Allocation, HotCallsDoNotAllocate) {
     }
     allocations = counter.count();
   }
-  EXPECT_EQ(allocations, 0u);
   EXPECT_TRUE(acc.allFinite());
+  return allocations;
+}
+
+TEST(Allocation, HotCallsDoNotAllocate) {
+  const Mechanism model;
+  EXPECT_EQ(allocations_in_hot_calls(model), 0u);
+}
+
+TEST(Allocation, HotCallsWithEveryMovingPartDoNotAllocate) {
+  MechanismParams p = MechanismParams::defaults();
+  p.rocker2 = {18.0, 0.5 * (p.A2 + p.B2), Eigen::Vector3d(0.45, 0.40, 0.08).asDiagonal()};
+  p.rocker3 = {15.0, 0.5 * (p.A3 + p.B3), Eigen::Vector3d(0.40, 0.36, 0.07).asDiagonal()};
+  p.cylinder1 = {9.0, 0.15, 0.05};
+  p.piston1 = {4.0, 0.20, 0.03};
+  p.cylinder4 = {7.0, 0.14, 0.04};
+  p.piston4 = {3.0, 0.18, 0.02};
+  Mechanism model;
+  ASSERT_TRUE(model.configure(p).ok());
+  EXPECT_EQ(allocations_in_hot_calls(model), 0u);
 }
 
 }  // namespace

@@ -60,23 +60,42 @@ TEST(MassMatrix, IsTheKineticEnergyOfTheFiniteDifferenceMotion) {
   EXPECT_NEAR(0.5 * sd.dot(d.M * sd), T_fd, 1e-8 * T_fd);
 }
 
+// Potential energy of every body with mass, from the forward problem's joint positions (defined below).
+double potential(const Mechanism& m, const MechanismData& d);
+
 TEST(Statics, MiddlePositionAtRestNeedsNoForce) {
   // Paper §2: in the middle (lowest) position actuators 1 and 4 carry none of the cab's weight.
-  for (const MechanismParams& p : {MechanismParams::defaults(), with_moving_parts()}) {
-    const Mechanism m = make(p);
-    MechanismData d;
-    ASSERT_EQ(inverse_dynamics(m, d, m.neutral_lengths(), Vector2::Zero(), Vector2::Zero()), Status::kOk);
-    // Rockers and actuator bodies with off-line mass centres do load the actuators a little, but the platform
-    // alone does not.
-    if (p.rocker2.mass_kg == 0) {
-      EXPECT_LT(d.F.cwiseAbs().maxCoeff(), 1e-9);
-    }
-  }
-  // Away from the middle, the cab's weight loads actuator 1 (inverted pendulum in pitch).
   const Mechanism m;
   MechanismData d;
+  ASSERT_EQ(inverse_dynamics(m, d, m.neutral_lengths(), Vector2::Zero(), Vector2::Zero()), Status::kOk);
+  EXPECT_LT(d.F.cwiseAbs().maxCoeff(), 1e-9);
+  // Away from the middle, the cab's weight loads actuator 1 (inverted pendulum in pitch).
   ASSERT_EQ(inverse_dynamics(m, d, ik(m, 0, 3 * kDeg), Vector2::Zero(), Vector2::Zero()), Status::kOk);
   EXPECT_LT(d.F.x(), 0.0);  // cab tips forward about B2B3 → actuator 1 pulls to hold it
+}
+
+TEST(Statics, ForceAtRestIsTheGradientOfPotentialEnergy) {
+  // At rest, F = ∂V/∂s: V from body positions alone, differentiated numerically; with and without the
+  // optional moving parts (which, with off-line mass centres, do load the actuators in the middle).
+  for (const MechanismParams& p : {MechanismParams::defaults(), with_moving_parts()}) {
+    const Mechanism m = make(p);
+    for (const Vector2& s : {m.neutral_lengths(), ik(m, 6.3 * kDeg, -5.3 * kDeg), ik(m, -3 * kDeg, 4 * kDeg)}) {
+      MechanismData d;
+      ASSERT_EQ(inverse_dynamics(m, d, s, Vector2::Zero(), Vector2::Zero()), Status::kOk);
+      const double h = 1e-5;
+      Vector2 grad;
+      for (int i = 0; i < 2; ++i) {
+        Vector2 e = Vector2::Zero();
+        e(i) = h;
+        grad(i) = (8 * (potential(m, fk(m, s + e)) - potential(m, fk(m, s - e))) -
+                   (potential(m, fk(m, s + 2 * e)) - potential(m, fk(m, s - 2 * e)))) /
+                  (12 * h);
+      }
+      // Rounding in the difference of V (~1.3 kJ) over h = 1e-5 m is ~1e-7 N; truncation is below that.
+      EXPECT_LT((d.F - grad).norm(), 1e-6) << s.transpose() << "\n F = " << d.F.transpose() << ", dV/ds = "
+                                           << grad.transpose();
+    }
+  }
 }
 
 class DynamicsAt : public ::testing::TestWithParam<int> {};
@@ -114,12 +133,11 @@ TEST_P(DynamicsAt, VirtualPowerBalancesFiniteDifferenceMotion) {
   const double power_bodies = p.platform_mass_kg * fd.v_com.dot(fd.a_com - g) +
                               fd.omega.dot(I * fd.epsilon + fd.omega.cross(I * fd.omega));
   const double power_actuators = sd.dot(d.F);
-  EXPECT_NEAR(power_actuators, power_bodies, 1e-6 * (std::abs(power_bodies) + 1.0));
+  EXPECT_NEAR(power_actuators, power_bodies, 1e-8 * (std::abs(power_bodies) + 1.0));
 }
 
 INSTANTIATE_TEST_SUITE_P(Poses, DynamicsAt, ::testing::Range(0, 6));
 
-// Potential energy of every body with mass, from the forward problem's joint positions.
 double potential(const Mechanism& m, const MechanismData& d) {
   const MechanismParams& p = m.params();
   const double g = p.gravity_mps2;
@@ -140,7 +158,7 @@ double potential(const Mechanism& m, const MechanismData& d) {
 
 TEST(Energy, ActuatorPowerIsTheRateOfMechanicalEnergyAlongATrajectory) {
   // d/dt (½ṡᵀMṡ + V) = ṡ·F along s(t) = s0 + a·sin(ωt): M and F come from two different constructions
-  // (Jacobian products vs. the Jet accelerations), V from the forward problem.
+  // (Jacobian products vs. the acceleration analysis), V from the forward problem.
   for (const MechanismParams& p : {MechanismParams::defaults(), with_moving_parts()}) {
     const Mechanism m = make(p);
     const Vector2 s0 = m.neutral_lengths(), amp(0.04, 0.03);

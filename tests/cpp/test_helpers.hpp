@@ -1,4 +1,4 @@
-// Finite-difference oracles, independent of the Jet arithmetic under test: they use only `forward`.
+// Finite-difference oracles, independent of the rate analysis under test: they use only `forward`.
 #pragma once
 
 #include <gtest/gtest.h>

@@ -103,7 +103,7 @@ def test_jacobians_through_the_bindings_match_finite_differences(mech, q):
         np.testing.assert_allclose(Jp[:, i], R.T @ w, atol=1e-8)
         v = ((b.origin + b.R @ r_p) - (a.origin + a.R @ r_p)) / (2 * h)
         np.testing.assert_allclose(Jv[:, i], v, atol=1e-8)
-    # com Jacobian is the point Jacobian of O_k, and ṡ1 alone turns the platform about y_p
+    # ṡ1 alone turns the platform about y_p
     assert np.linalg.norm(np.cross(J[:, 0], R[:, 1])) < 1e-12 * np.linalg.norm(J[:, 0])
 
 
@@ -148,16 +148,22 @@ def test_forward_of_inverse_dynamics_and_motion(mech):
         (lambda m: m.forward(np.zeros((3, 3))), r"shape \(2,\) or \(N, 2\)"),
         (lambda m: m.forward([0.5, 0.9]), "s4 cannot be assembled"),
         (lambda m: m.forward([[0.5, 0.5], [3.0, 0.5]]), r"sample 1 .*s1 cannot be assembled"),
-        (lambda m: m.inverse(80 * DEG, 0.0), "not reachable"),
+        (lambda m: m.inverse(120 * DEG, 0.0), "four-bar cannot take this roll"),
+        (lambda m: m.inverse(80 * DEG, 0.0), "actuator 4 would have to pass its dead point"),
+        (lambda m: m.forward([1.0, 0.254]), "four-bar A2-B2-B3-A3 does not close"),
+        (lambda m: m.forward([0.5, -0.5]), "s4 cannot be assembled"),
+        (lambda m: m.inverse_dynamics([0.5, 0.5], [1e160, 1e160], [0.0, 0.0]), "overflowed"),
+        (lambda m: m.inverse_dynamics([0.5, 0.5], [0.0, 0.0], [np.inf, 0.0]), "s_ddot: sample 0 is not finite"),
+        (lambda m: m.inverse_velocity([0.5, 0.5], [np.nan, 0.0]), "omega_xy: sample 0 is not finite"),
         (lambda m: m.inverse([0.0, 0.1], [0.0]), "roll and pitch"),
         (lambda m: m.inverse(np.inf, 0.0), "non-finite"),
         (lambda m: m.angular_jacobian([0.5, 0.5], frame="cab"), "frame must be"),
         (lambda m: m.point_jacobian([0.5, 0.5], [1.0, 2.0]), r"r_p must have shape \(3,\)"),
         (lambda m: m.point_jacobian([0.5, 0.5], [1.0, np.nan, 2.0]), "r_p must be finite"),
         (lambda m: m.inverse_velocity([0.5, 0.5], [0.1, 0.2, 0.3]), "omega_xy must have shape"),
-        (lambda m: m.inverse_dynamics([0.5, 0.5], [0.0, np.nan], [0.0, 0.0]), "non-finite"),
+        (lambda m: m.inverse_dynamics([0.5, 0.5], [0.0, np.nan], [0.0, 0.0]), "s_dot: sample 0 is not finite"),
         (lambda m: m.inverse_dynamics(np.zeros((2, 2)) + 0.5, [0.0, 0.0], [0.0, 0.0]), "s_dot must have shape"),
-        (lambda m: m.forward_dynamics([0.5, 0.5], [0.0, 0.0], [np.nan, 0.0]), "non-finite"),
+        (lambda m: m.forward_dynamics([0.5, 0.5], [0.0, 0.0], [np.nan, 0.0]), "F: sample 0 is not finite"),
     ],
 )
 def test_every_error_path_raises_value_error_saying_which(mech, call, match):

@@ -1,7 +1,9 @@
 // Closed-form kinematics and virtual-power dynamics of the 2-DOF cab platform. See docs/kinematics.md.
 //
 // The position chain is written once, as a template on the scalar type: with double it is the forward
-// problem; with detail::Jet it also yields every Jacobian and the exact velocity and acceleration terms.
+// problem; with detail::Jet it also yields every Jacobian and the exact velocity and acceleration terms (the
+// oracle, oracle.hpp). The hot path differentiates the loop closures by hand (the "Analytic rate analysis"
+// section below), which is about twice as fast; the tests hold the two to 1e-12.
 #include "loadersim/kinematics/mechanism.hpp"
 
 #include <Eigen/Cholesky>
@@ -9,6 +11,7 @@
 #include <Eigen/SVD>
 #include <Eigen/Eigenvalues>
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 #include <sstream>
@@ -155,6 +158,7 @@ Status solve_fourbar(const Mechanism& m, const T& s4, FourBar<T>& c) {
   const Mechanism::Planar& g = m.planar();
   const V2<double> a2{g.a2.x(), g.a2.y()}, a3{g.a3.x(), g.a3.y()}, a4{g.a4.x(), g.a4.y()};
   const V2<double> b2_0{g.b2_0.x(), g.b2_0.y()}, b3_0{g.b3_0.x(), g.b3_0.y()}, c4_0{g.c4_0.x(), g.c4_0.y()};
+  if (!(value(s4) > 0.0)) return Status::kActuator4NotAssemblable;  // a length is positive
   // 1. Triangle A2-A4-C4: |A2C4| = c2 (lever), |A4C4| = s4.
   if (!triangle_fixed(a2, a4 - a2, g.l24sq, g.inv_l24sq, g.c2, s4, g.side_c4, c.c4))
     return Status::kActuator4NotAssemblable;
@@ -179,6 +183,7 @@ template <class T>
 Status solve_pitch(const Mechanism& m, const T& s1, Chain<T>& c) {
   using detail::sqrt;
   using std::sqrt;
+  if (!(value(s1) > 0.0)) return Status::kActuator1NotAssemblable;  // a length is positive
   // 4. Actuator 1: pitch about y_p such that |A1B1| = s1. In the rolled frame (x_r, y_p, z'), with
   //    u = A1 − O_p and b = B1 in platform axes: s1² = |b|² + |u|² − 2[P cos p + Q sin p + u_y b_y].
   const Eigen::Vector3d& A1 = m.a1();
@@ -580,6 +585,8 @@ Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Ve
   d.a_origin = a.a_op;
   d.v_com = v.v_op + v.omega.cross(rk);
   d.a_com = a.a_op + a.eps.cross(rk) + v.omega.cross(v.omega.cross(rk));
+  // Finite inputs can still overflow (|ṡ| ~ 1e160 squared): say so rather than return Inf or NaN.
+  if (!d.epsilon.allFinite() || !d.a_com.allFinite() || !d.a_origin.allFinite()) return Status::kNonFiniteResult;
   if (level == Level::kMotion) return Status::kOk;
 
   const MechanismParams& p = m.params();
@@ -620,6 +627,7 @@ Status evaluate(const Mechanism& m, MechanismData& d, const Vector2& s, const Ve
   }
   d.F = F;
   d.M = 0.5 * (M + M.transpose());
+  if (!d.F.allFinite() || !d.M.allFinite()) return Status::kNonFiniteResult;
   return Status::kOk;
 }
 
@@ -655,7 +663,7 @@ Status inverse(const Mechanism& model, MechanismData& data, double roll_rad, dou
   const V2<double> c4 = a2 + rotate(c2, s2, c4_0 - a2);
   // The pose must be on the branch the forward problem follows: C4 on the same side of A2→A4 as in the
   // middle position (else actuator 4 would have to pass through its dead point to get there).
-  if (!(g.side_c4 * cross(a4 - a2, c4 - a2) > 0.0)) return Status::kPoseNotReachable;
+  if (!(g.side_c4 * cross(a4 - a2, c4 - a2) > 0.0)) return Status::kPoseBeyondActuator4DeadPoint;
   const V2<double> b3 = b2 - scale(g.b23, e);
   const V2<double> op = scale(0.5, b2 + b3);
   // R = Rx(roll)·Ry(pitch)
@@ -670,12 +678,12 @@ Status inverse(const Mechanism& model, MechanismData& data, double roll_rad, dou
     const Vector3& b = model.b1_p();
     const double P = u_rolled.x() * b.x() + u_rolled.z() * b.z();
     const double Q = u_rolled.x() * b.z() - u_rolled.z() * b.x();
-    if (!(model.side_pitch() * (sp * P - cp * Q) > 0.0)) return Status::kPoseNotReachable;
+    if (!(model.side_pitch() * (sp * P - cp * Q) > 0.0)) return Status::kPoseBeyondActuator1DeadPoint;
   }
   const V2<double> d4 = a4 - c4;
   data.s = Vector2((B1 - model.a1()).norm(), std::sqrt(dot(d4, d4)));
-  data.roll_rad = roll_rad;
-  data.pitch_rad = pitch_rad;
+  data.roll_rad = std::remainder(roll_rad, 2.0 * 3.141592653589793);  // as forward() would report it
+  data.pitch_rad = std::remainder(pitch_rad, 2.0 * 3.141592653589793);
   data.R = R;
   data.origin = origin;
   data.B1 = B1;
@@ -718,6 +726,7 @@ Status forward_dynamics(const Mechanism& model, MechanismData& data, const Vecto
   const double y0 = rhs.x() / l00, y1 = (rhs.y() - l10 * y0) / l11;
   const double x1 = y1 / l11, x0 = (y0 - l10 * x1) / l00;
   data.s_ddot = Vector2(x0, x1);
+  if (!data.s_ddot.allFinite()) return Status::kNonFiniteResult;
   data.F = F;
   return Status::kOk;
 }
@@ -779,6 +788,8 @@ std::string fmt(double v) {
 }
 // Minimum transmission over the stroke box, as a fraction of the middle position's (see configure()).
 constexpr double kMinTransmissionFraction = 0.2;
+// Plausibility bound on the platform's mass centre, m from O_p (catches unit slips such as mm for m).
+constexpr double kMaxComDistance = 3.0;
 
 ConfigError err(std::string field, std::string message) { return {std::move(field), std::move(message)}; }
 
@@ -859,6 +870,10 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
   if (!std::isfinite(p.platform_mass_kg) || !(p.platform_mass_kg > 0))
     return err("mechanism.platform.mass_kg", "must be positive, got " + fmt(p.platform_mass_kg));
   if (!p.platform_com_m.allFinite()) return err("mechanism.platform.com_m", "has a non-finite coordinate");
+  if (p.platform_com_m.norm() > kMaxComDistance)
+    return err("mechanism.platform.com_m", "is implausible: " + fmt(p.platform_com_m.norm()) +
+                                               " m from O_p (a cab's mass centre is within " +
+                                               fmt(kMaxComDistance) + " m of its floor origin)");
   if (ConfigError e = check_inertia("mechanism.platform.inertia_kgm2", p.platform_inertia_kgm2, true)) return e;
   const std::pair<const char*, const RockerBodyParams*> rockers[] = {{"rocker2", &p.rocker2}, {"rocker3", &p.rocker3}};
   for (const auto& [name, r] : rockers) {
@@ -866,6 +881,8 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
     if (!std::isfinite(r->mass_kg) || r->mass_kg < 0) return err(f + ".mass_kg", "must be >= 0, got " + fmt(r->mass_kg));
     if (!r->com_m.allFinite()) return err(f + ".com_m", "has a non-finite coordinate");
     if (ConfigError e = check_inertia(f + ".inertia_kgm2", r->inertia_kgm2, false)) return e;
+    if (r->mass_kg == 0 && r->inertia_kgm2.cwiseAbs().maxCoeff() > 0)
+      return err(f + ".inertia_kgm2", "is given for a body of zero mass (it would be ignored); give mass_kg too");
   }
   const std::pair<const char*, const ActuatorBodyParams*> rods[] = {
       {"cylinder1", &p.cylinder1}, {"piston1", &p.piston1}, {"cylinder4", &p.cylinder4}, {"piston4", &p.piston4}};
@@ -876,6 +893,9 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
       return err(f + ".com_offset_m", "must be >= 0, got " + fmt(r->com_offset_m));
     if (!std::isfinite(r->transverse_inertia_kgm2) || r->transverse_inertia_kgm2 < 0)
       return err(f + ".transverse_inertia_kgm2", "must be >= 0, got " + fmt(r->transverse_inertia_kgm2));
+    if (r->mass_kg == 0 && r->transverse_inertia_kgm2 > 0)
+      return err(f + ".transverse_inertia_kgm2",
+                 "is given for a body of zero mass (it would be ignored); give mass_kg too");
   }
   if (!std::isfinite(p.gravity_mps2) || p.gravity_mps2 < 0)
     return err("mechanism.gravity_mps2", "must be >= 0, got " + fmt(p.gravity_mps2));
@@ -954,14 +974,28 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
   const double rmax = p.workspace_roll_max_rad, pmax = p.workspace_pitch_max_rad;
   auto visit = [&](double roll, double pitch) -> ConfigError {
     const Status si = inverse(m, d, roll, pitch);
-    if (si != Status::kOk)
-      return err("mechanism.workspace", "pose (roll " + fmt(roll * 57.29577951308232) + " deg, pitch " +
-                                            fmt(pitch * 57.29577951308232) + " deg) is not reachable: " + to_string(si));
+    if (si != Status::kOk) {
+      // The axes are walked first (see below): a failure with pitch 0 is the roll bound's, with roll 0 the
+      // pitch bound's; elsewhere it is the combination.
+      const std::string f = pitch == 0.0 ? "mechanism.workspace.roll_max_deg"
+                            : roll == 0.0 ? "mechanism.workspace.pitch_max_deg"
+                                          : "mechanism.workspace";
+      return err(f, "pose (roll " + fmt(roll * 57.29577951308232) + " deg, pitch " +
+                        fmt(pitch * 57.29577951308232) + " deg) is not reachable: " + to_string(si));
+    }
     range.col(0) = range.col(0).cwiseMin(d.s);
     range.col(1) = range.col(1).cwiseMax(d.s);
     return {};
   };
   const int n_edge = 2001;
+  for (int i = 0; i < n_edge; ++i) {  // the two axes of the box first, so a failure names its bound
+    const double t = -1.0 + 2.0 * i / (n_edge - 1);
+    if (ConfigError e = visit(t * rmax, 0.0)) return e;
+  }
+  for (int i = 0; i < n_edge; ++i) {
+    const double t = -1.0 + 2.0 * i / (n_edge - 1);
+    if (ConfigError e = visit(0.0, t * pmax)) return e;
+  }
   for (int i = 0; i < n_edge; ++i) {
     const double t = -1.0 + 2.0 * i / (n_edge - 1);
     for (const auto& rp : {std::pair{t * rmax, -pmax}, std::pair{t * rmax, pmax}, std::pair{-rmax, t * pmax},
@@ -992,21 +1026,39 @@ ConfigError Mechanism::configure(const MechanismParams& p) {
   };
   const double tr_min = kMinTransmissionFraction * transmission(d);
   const int n_box = 61;
+  std::array<Vector2, 2 * n_box + n_box * n_box> samples;
+  int n_samples = 0;
   for (int i = 0; i < n_box; ++i)
-    for (int j = 0; j < n_box; ++j) {
-      const Vector2 s(p.end_stop_min_m(0) + (p.end_stop_max_m(0) - p.end_stop_min_m(0)) * i / (n_box - 1),
-                      p.end_stop_min_m(1) + (p.end_stop_max_m(1) - p.end_stop_min_m(1)) * j / (n_box - 1));
+    samples[n_samples++] = Vector2(p.end_stop_min_m(0) + (p.end_stop_max_m(0) - p.end_stop_min_m(0)) * i / (n_box - 1), s0.y());
+  for (int j = 0; j < n_box; ++j)
+    samples[n_samples++] = Vector2(s0.x(), p.end_stop_min_m(1) + (p.end_stop_max_m(1) - p.end_stop_min_m(1)) * j / (n_box - 1));
+  for (int i = 0; i < n_box; ++i)
+    for (int j = 0; j < n_box; ++j)
+      samples[n_samples++] =
+          Vector2(p.end_stop_min_m(0) + (p.end_stop_max_m(0) - p.end_stop_min_m(0)) * i / (n_box - 1),
+                  p.end_stop_min_m(1) + (p.end_stop_max_m(1) - p.end_stop_min_m(1)) * j / (n_box - 1));
+  {
+    for (const Vector2& s : samples) {
       st = jacobians(m, d, s);
       const double tr = st == Status::kOk && d.J_omega.allFinite() ? transmission(d) : 0.0;
-      if (!(tr >= tr_min))
-        return err("mechanism.actuators",
+      if (!(tr >= tr_min)) {
+        // Each actuator's stroke is walked first with the other at its neutral length: a failure there is that
+        // end stop's; elsewhere it is the combination of the two.
+        const bool combination = s.y() != s0.y() && s.x() != s0.x();
+        const char* f = s.y() == s0.y()   ? "mechanism.actuators.s1_end_stops_m"
+                        : s.x() == s0.x() ? "mechanism.actuators.s4_end_stops_m"
+                                          : "mechanism.actuators";
+        return err(f,
                    "the stroke box (end stops) reaches lengths s = (" + fmt(s.x()) + ", " + fmt(s.y()) +
                        ") m where " +
                        (st != Status::kOk ? std::string(to_string(st))
                                           : "the mechanism is near a singular border (transmission " + fmt(tr) +
                                                 " m/rad < " + fmt(tr_min) + ")") +
-                       "; shorten the strokes");
+                       (combination ? "; the combination of the s1 and s4 end stops reaches it: shorten one"
+                                    : "; shorten the stroke"));
+      }
     }
+  }
   *this = m;
   return {};
 }

@@ -20,7 +20,12 @@ const char* to_string(Status status) noexcept {
     case Status::kFourBarNotAssemblable: return "four-bar A2-B2-B3-A3 does not close for this s4";
     case Status::kActuator1NotAssemblable: return "s1 cannot be assembled: no pitch gives |A1B1| = s1";
     case Status::kPoseNotReachable: return "pose not reachable: the four-bar cannot take this roll";
+    case Status::kPoseBeyondActuator4DeadPoint:
+      return "pose not reachable on this branch: actuator 4 would have to pass its dead point (C4 across A2A4)";
+    case Status::kPoseBeyondActuator1DeadPoint:
+      return "pose not reachable on this branch: actuator 1 would have to pass its dead point";
     case Status::kSingular: return "singular configuration (Jacobian or mass matrix not invertible)";
+    case Status::kNonFiniteResult: return "a result overflowed (inputs finite but too large)";
   }
   return "unknown status";
 }

@@ -16,11 +16,10 @@ from __future__ import annotations
 
 import math
 import re
+import tomllib
 from collections.abc import Callable
 from os import PathLike
 from pathlib import Path
-
-import tomllib
 
 from . import _core
 
@@ -99,6 +98,8 @@ def mechanism_params_from_dict(mech: dict, prefix: str = "mechanism") -> _core.M
 
     for name in _ROCKERS:
         t = _table(top, name, f"{prefix}.{name}", ("mass_kg", "com_m", "inertia_kgm2"))
+        if t.get("mass_kg", 0) and "com_m" not in t:
+            raise ConfigFileError(f"{prefix}.{name}.com_m: required when mass_kg is given (no default fits a rocker)")
         body = getattr(p, name)
         if "mass_kg" in t:
             body.mass_kg = _number(t["mass_kg"], f"{prefix}.{name}.mass_kg")
@@ -111,6 +112,8 @@ def mechanism_params_from_dict(mech: dict, prefix: str = "mechanism") -> _core.M
     for name in _ROD_BODIES:
         keys = ("mass_kg", "com_offset_m", "transverse_inertia_kgm2")
         t = _table(top, name, f"{prefix}.{name}", keys)
+        if t.get("mass_kg", 0) and "com_offset_m" not in t:
+            raise ConfigFileError(f"{prefix}.{name}.com_offset_m: required when mass_kg is given")
         body = getattr(p, name)
         for k in keys:
             if k in t:
@@ -133,34 +136,54 @@ def mechanism_params_from_dict(mech: dict, prefix: str = "mechanism") -> _core.M
 
 
 # ---- where a field is written -------------------------------------------------------------------------
-_HEADER = re.compile(r"^\s*\[\s*([A-Za-z0-9_.\- ]+?)\s*\]\s*(#.*)?$")
-_KEY = re.compile(r"^\s*([A-Za-z0-9_\-]+)\s*=")
+_HEADER = re.compile(r"^\s*\[\s*([^\[\]]+?)\s*\]\s*(#.*)?$")
+_PART = r"""(?:[A-Za-z0-9_\-]+|"[^"]*"|'[^']*')"""  # a bare or quoted key
+_KEY = re.compile(rf"^\s*({_PART}(?:\s*\.\s*{_PART})*)\s*=")
+_INLINE = re.compile(r"([A-Za-z0-9_\-]+)\s*=")
+
+
+def _dotted(key: str) -> str:
+    return ".".join(part.strip().strip("\"'") for part in key.split("."))
 
 
 def _field_lines(text: str) -> dict[str, int]:
-    """Map of dotted field → 1-based line number, for tables and the keys written in them."""
+    """Map of dotted field → 1-based line number: tables, keys (bare, quoted or dotted) and the keys of inline
+    tables written on one line."""
     lines: dict[str, int] = {}
     table = ""
     for n, line in enumerate(text.splitlines(), start=1):
         if m := _HEADER.match(line):
-            table = m.group(1).replace(" ", "")
+            table = _dotted(m.group(1))
             lines.setdefault(table, n)
         elif m := _KEY.match(line):
-            lines.setdefault(f"{table}.{m.group(1)}" if table else m.group(1), n)
+            key = f"{table}.{_dotted(m.group(1))}" if table else _dotted(m.group(1))
+            lines.setdefault(key, n)
+            rest = line[m.end() :]
+            if rest.lstrip().startswith("{"):
+                for k in _INLINE.findall(rest):
+                    lines.setdefault(f"{key}.{k}", n)
     return lines
 
 
-def _locator(path: Path, text: str) -> Callable[[str], str]:
+def _written(doc: dict, parts: list[str]) -> bool:
+    node = doc
+    for part in parts:
+        if not isinstance(node, dict) or part not in node:
+            return False
+        node = node[part]
+    return True
+
+
+def _locator(path: Path, text: str, doc: dict) -> Callable[[str], str]:
     lines = _field_lines(text)
 
-    def locate(field: str) -> str:
+    def locate(field: str, note_default: bool = True) -> str:
         parts = re.sub(r"\[\d+\]", "", field).split(".")
-        for k in range(len(parts), 0, -1):  # the field itself, else the nearest table that holds it
-            key = ".".join(parts[:k])
-            if key in lines:
-                where = f"{path}:{lines[key]}"
-                return where if k == len(parts) else f"{where} (field not written in the file: default used)"
-        return f"{path} (field not written in the file: default used)"
+        line = next((lines[k] for k in (".".join(parts[:i]) for i in range(len(parts), 0, -1)) if k in lines), None)
+        where = f"{path}:{line}" if line is not None else str(path)
+        if _written(doc, parts) or not note_default:
+            return where
+        return f"{where} (field not written in the file: default used)"
 
     return locate
 
@@ -176,7 +199,7 @@ def read_toml(path: str | PathLike) -> tuple[dict, Callable[[str], str]]:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigFileError(f"{path}: not valid TOML: {e}") from None
-    return doc, _locator(path, text)
+    return doc, _locator(path, text, doc)
 
 
 def mechanism_params_from_toml(path: str | PathLike) -> tuple[_core.MechanismParams, Callable[[str], str]]:
@@ -188,4 +211,4 @@ def mechanism_params_from_toml(path: str | PathLike) -> tuple[_core.MechanismPar
         return mechanism_params_from_dict(doc["mechanism"]), locate
     except ConfigFileError as e:
         field = str(e).split(":", 1)[0]
-        raise ConfigFileError(f"{locate(field)}: {e}") from None
+        raise ConfigFileError(f"{locate(field, note_default=False)}: {e}") from None

@@ -108,7 +108,7 @@ struct MechanismData {
   RowVector2 J_rocker2 = RowVector2::Zero();  // ω_2 = (J_rocker2·ṡ)·x_r (1x2), rad/m
   RowVector2 J_rocker3 = RowVector2::Zero();  // ω_3 = (J_rocker3·ṡ)·x_r (1x2), rad/m
 
-  // ---- motion: motion / inverse_dynamics (exact, by Jet arithmetic) ----
+  // ---- motion: motion / inverse_dynamics (exact: analytic rate analysis, no finite differences) ----
   Vector2 s_dot = Vector2::Zero();       // (2), m/s
   Vector2 s_ddot = Vector2::Zero();      // (2), m/s²
   Vector3 omega = Vector3::Zero();       // ω_p, base frame (3), rad/s
@@ -152,6 +152,7 @@ Status inverse_dynamics(const Mechanism& model, MechanismData& data, const Vecto
                         const Vector2& s_ddot) noexcept;
 
 /// Forward dynamics: s̈ = M⁻¹·(F − bias) written to data.s_ddot; also fills data.M and data.bias.
+/// The motion fields (epsilon, a_com, a_origin) hold the bias accelerations, i.e. those at s̈ = 0.
 /// kSingular if M is not positive definite.
 Status forward_dynamics(const Mechanism& model, MechanismData& data, const Vector2& s, const Vector2& s_dot,
                         const Vector2& F) noexcept;

@@ -10,11 +10,15 @@ namespace loadersim {
 enum class Status : std::uint8_t {
   kOk = 0,
   kNonFiniteInput,            // an input was NaN or Inf
-  kActuator4NotAssemblable,   // triangle A2-A4-C4 does not close for this s4
+  kActuator4NotAssemblable,   // triangle A2-A4-C4 does not close for this s4 (or s4 <= 0)
   kFourBarNotAssemblable,     // four-bar A2-B2-B3-A3 does not close for this rocker angle
-  kActuator1NotAssemblable,   // no pitch about B2B3 gives |A1B1| = s1
+  kActuator1NotAssemblable,   // no pitch about B2B3 gives |A1B1| = s1 (or s1 <= 0)
   kPoseNotReachable,          // inverse problem: the four-bar cannot take this roll
+  kPoseBeyondActuator4DeadPoint,  // inverse problem: the pose needs C4 across the line A2A4 (other branch)
+  kPoseBeyondActuator1DeadPoint,  // inverse problem: the pose needs actuator 1 past its dead point
   kSingular,                  // a Jacobian or the mass matrix cannot be inverted here
+  kNonFiniteResult,           // finite inputs so large that a result overflowed (e.g. |ṡ| ~ 1e160)
+  kLast = kNonFiniteResult,   // (for iteration in tests)
 };
 
 /// Short, stable, human-readable text for a Status (static storage; real-time safe).
