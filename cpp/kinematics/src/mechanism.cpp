@@ -682,8 +682,10 @@ Status inverse(const Mechanism& model, MechanismData& data, double roll_rad, dou
   }
   const V2<double> d4 = a4 - c4;
   data.s = Vector2((B1 - model.a1()).norm(), std::sqrt(dot(d4, d4)));
-  data.roll_rad = std::remainder(roll_rad, 2.0 * 3.141592653589793);  // as forward() would report it
-  data.pitch_rad = std::remainder(pitch_rad, 2.0 * 3.141592653589793);
+  // Reported in (−π, π], as forward() would report them.
+  constexpr double kPi = 3.141592653589793;
+  data.roll_rad = std::abs(roll_rad) > kPi ? std::remainder(roll_rad, 2.0 * kPi) : roll_rad;
+  data.pitch_rad = std::abs(pitch_rad) > kPi ? std::remainder(pitch_rad, 2.0 * kPi) : pitch_rad;
   data.R = R;
   data.origin = origin;
   data.B1 = B1;
