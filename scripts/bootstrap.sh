@@ -3,8 +3,8 @@
 # virtual environment in .venv, the build requirements read from pyproject.toml, and the loadersim package.
 # Idempotent: a second run only rebuilds what changed (the CMake build tree is kept in build/).
 #
-#   source scripts/bootstrap.sh [extra Debian packages...]
-# leaves VENV, PY and ROOT set for the caller.
+#   LOADERSIM_DEBS="extra Debian packages" LOADERSIM_EXTRAS="[test]" source scripts/bootstrap.sh
+# leaves VENV, PY and ROOT set for the caller (it does not read the caller's positional arguments).
 set -euo pipefail
 ROOT="$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)"
 VENV="${LOADERSIM_VENV:-$ROOT/.venv}"
@@ -14,7 +14,7 @@ log() { printf '[loadersim] %s\n' "$*" >&2; }
 # pip, quiet, without the notices some machines' pip configuration prints for absent local indexes.
 pip_q() { "$PY" -m pip -q --disable-pip-version-check "$@" 2>&1 | { grep -v "is ignored: it is neither a file nor a directory" || true; }; }
 
-debs=("$@")
+read -r -a debs <<<"${LOADERSIM_DEBS:-}"
 # A venv needs ensurepip (Debian: python3-venv); the C++ extension needs Python.h (Debian: python3-dev).
 if ! "$PYTHON" -c 'import ensurepip' >/dev/null 2>&1; then debs+=(python3-venv); fi
 if ! "$PYTHON" -c 'import os,sysconfig,sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"],"Python.h")))'; then

@@ -3,7 +3,8 @@
 # GoogleTest under ctest, then pytest. Exits non-zero if anything fails.
 set -euo pipefail
 LOADERSIM_EXTRAS="[test]"
-source "$(dirname "${BASH_SOURCE[0]}")/bootstrap.sh" libgtest-dev libbenchmark-dev
+LOADERSIM_DEBS="libgtest-dev libbenchmark-dev"
+source "$(dirname "${BASH_SOURCE[0]}")/bootstrap.sh"
 
 BUILD="$ROOT/build/cpp"
 log "configuring and building the C++ tree in $BUILD"
