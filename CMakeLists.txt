@@ -50,6 +50,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_subdirectory(cpp/kinematics)
+add_subdirectory(cpp/plant)
 add_subdirectory(cpp/controller)
 
 if(LOADERSIM_BUILD_PYTHON)
@@ -69,11 +70,11 @@ endif()
 if(NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS loadersim_kinematics loadersim_warnings EXPORT loadersimTargets
+  install(TARGETS loadersim_kinematics loadersim_plant loadersim_warnings EXPORT loadersimTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY cpp/kinematics/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY cpp/kinematics/include/ cpp/plant/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
   configure_package_config_file(cmake/loadersimConfig.cmake.in
                                 ${CMAKE_CURRENT_BINARY_DIR}/loadersimConfig.cmake

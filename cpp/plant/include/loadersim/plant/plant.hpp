@@ -1,0 +1,140 @@
+// Plant: two valve-controlled asymmetric hydraulic cylinders driving the cab platform (cpp/kinematics).
+//
+// Per actuator i (0 = actuator 1, 1 = actuator 4):
+//   servo valve   ẍv = ωv²·(sat(u) − xv) − 2ζv·ωv·ẋv,   ωv = 2π·f(−90°),  u saturated at ±1 before the spool
+//   metering      Q = Kv·o·√Δp per land (Kv = QN/√ΔpN, o the land opening after the lap), √ regularised below
+//                 Δp_lam as Δp/(Δp² + Δp_lam²)^¼; null leakage Kc0 from P→chamber and chamber→T
+//   chambers      ṗ1 = βe/V1·(q1 − A1·v − q_il − q_rv1),  ṗ2 = βe/V2·(q2 + A2·v + q_il − q_rv2)
+//                 V1 = V01 + A1·x, V2 = V02 + A2·(L − x), x = s − s_retracted; q_il = C_il·(p1 − p2)
+//                 relief q_rv = K_rv·max(p − p_relief, 0) to tank; cavitation: p held at p_vap
+//   friction      F_f = [F_C + (F_S − F_C)·exp(−(v/v_S)²)]·tanh(v/ε) + b·v
+//   end stops     stiff spring-damper past both ends (pushing only), cushion damping within ℓc of each end
+//   mechanics     s̈ = forward_dynamics(mechanism, s, ṡ, F),  F = A1·p1 − A2·p2 − F_f + F_stop
+// Integrated with fixed RK4 sub-steps. Model/Data as in cpp/kinematics: `configure()` validates (not real-time),
+// `step()` is noexcept, allocation-free and returns a Status. docs/hydraulics.md gives the sizing.
+#pragma once
+
+#include <Eigen/Core>
+#include <array>
+
+#include "loadersim/kinematics/mechanism.hpp"
+
+namespace loadersim {
+
+struct ValveParams {
+  double rated_flow_m3ps = 60.0 / 60000.0;  // QN per metering land at rated_drop_pa (60 l/min)
+  double rated_drop_pa = 35e5;              // ΔpN per land (servo-valve rating: 70 bar total)
+  double bandwidth_hz = 120.0;              // frequency of −90° phase (= natural frequency of the 2nd order)
+  double damping = 0.7;                     // ζv
+  double lap = 0.0;                         // overlap, fraction of full opening (> 0 overlap, < 0 underlap)
+  double null_leakage_m3ps_pa = 1e-12;      // Kc0: laminar P→chamber and chamber→T at null, per chamber
+  double laminar_drop_pa = 1e5;             // Δp below which the orifice law turns laminar
+};
+
+struct CylinderParams {
+  double bore_m = 0.050;
+  double rod_m = 0.028;
+  double dead_volume_cap_m3 = 0.05e-3;      // cap side at full retraction, with the line to the valve
+  double dead_volume_rod_m3 = 0.05e-3;      // rod side at full extension, with the line
+  double internal_leakage_m3ps_pa = 1e-13;  // C_il across the piston
+  double viscous_nspm = 1500.0;             // b
+  double coulomb_n = 150.0;                 // F_C
+  double static_n = 200.0;                  // F_S (Stribeck peak at rest)
+  double stribeck_velocity_mps = 0.005;     // v_S
+  double friction_smoothing_mps = 1e-3;     // ε of tanh(v/ε)
+  double end_stop_stiffness_npm = 2e7;      // past either stroke end
+  double end_stop_damping_nspm = 2e4;
+  double cushion_length_m = 0.010;          // cushioning zone inside each stroke end
+  double cushion_damping_nspm = 2e4;        // at the stroke end, fading to 0 at cushion_length_m
+};
+
+struct SupplyParams {
+  double supply_pressure_pa = 210e5;
+  double tank_pressure_pa = 2e5;
+  double relief_pressure_pa = 231e5;        // per-chamber relief to tank (1.1·PS)
+  double relief_gain_m3ps_pa = 1e-9;        // K_rv
+  double vapour_pressure_pa = 0.05e5;       // cavitation floor (absolute)
+  double bulk_modulus_pa = 1.0e9;           // βe, effective
+};
+
+struct HydraulicParams {
+  std::array<ValveParams, 2> valve;
+  std::array<CylinderParams, 2> cylinder;
+  SupplyParams supply;
+};
+
+/// State (12): lengths s (2), rates ṡ (2), chamber pressures (4: p1 cap, p1 rod, p4 cap, p4 rod), spool
+/// positions xv (2, normalised) and spool rates (2, 1/s).
+using PlantState = Eigen::Matrix<double, 12, 1>;
+namespace state {
+constexpr int kS = 0, kSDot = 2, kP = 4, kSpool = 8, kSpoolRate = 10;
+}
+
+struct PlantInputs {
+  Vector2 valve = Vector2::Zero();  // valve commands (2), −1..1 (saturated inside)
+  bool supply_on = true;            // false: the pump is lost, supply pressure falls to tank pressure
+};
+
+/// Everything the last evaluation computed (per actuator where shaped (2)).
+struct PlantData {
+  MechanismData mech;
+  Vector2 force_hydraulic = Vector2::Zero();  // A1·p1 − A2·p2 (2), N
+  Vector2 force_friction = Vector2::Zero();   // (2), N, opposing motion
+  Vector2 force_end_stop = Vector2::Zero();   // end stops and cushions (2), N
+  Vector2 force_total = Vector2::Zero();      // on the mechanism (2), N
+  Eigen::Vector4d flow_valve = Eigen::Vector4d::Zero();   // into each chamber from the valve (4), m³/s
+  Eigen::Vector4d flow_relief = Eigen::Vector4d::Zero();  // out of each chamber through relief (4), m³/s
+  double supply_flow_m3ps = 0.0;   // drawn from the supply line by both valves
+  double return_flow_m3ps = 0.0;   // returned to tank by valves and reliefs
+  double supply_power_w = 0.0;     // PS·Q_P − PT·Q_T: hydraulic power the power unit delivers
+  double valve_loss_w = 0.0;       // Σ q·Δp over every metering land and null-leakage path
+  double leakage_loss_w = 0.0;     // internal leakage
+  double relief_loss_w = 0.0;
+  double friction_loss_w = 0.0;    // F_f·v
+  double end_stop_power_w = 0.0;   // power the end stops and cushions take out
+  double compression_power_w = 0.0;  // Σ p·V·ṗ/βe: power going into (or out of) oil compression
+  Status status = Status::kOk;
+};
+
+class Plant {
+ public:
+  Plant();  // default hydraulics on the default mechanism
+
+  /// Validates and adopts (mechanism, params). Not real-time safe. The error names the TOML field.
+  ConfigError configure(const Mechanism& mechanism, const HydraulicParams& params);
+
+  const Mechanism& mechanism() const noexcept { return mechanism_; }
+  const HydraulicParams& params() const noexcept { return params_; }
+  const Vector2& area_cap_m2() const noexcept { return a1_; }
+  const Vector2& area_rod_m2() const noexcept { return a2_; }
+  const Vector2& stroke_m() const noexcept { return stroke_; }
+  const Vector2& retracted_length_m() const noexcept { return s_retracted_; }
+  const Vector2& valve_gain() const noexcept { return kv_; }  // Kv (2), m³/(s·√Pa)
+
+  /// Chamber volumes (cap, rod) of actuator i at length s, m³ (bounded below by half the dead volume).
+  Eigen::Vector2d volumes(int i, double s) const noexcept;
+
+  /// Hydraulic natural frequency of actuator i at length s on mass m: ωh² = βe/m·(A1²/V1 + A2²/V2), rad/s.
+  double natural_frequency_rad(int i, double s, double mass_kg) const noexcept;
+
+  /// The state at rest at lengths s: chamber pressures and spool positions such that the valves' flows
+  /// balance the leakage and the cylinders hold the pose against gravity (a simulation then starts with
+  /// consistent pressures). Not real-time safe (nested bisections). kSingular if the pose cannot be held.
+  Status rest_state(const Vector2& s, PlantState& x) const;
+
+ private:
+  Mechanism mechanism_;
+  HydraulicParams params_;
+  Vector2 a1_, a2_, stroke_, s_retracted_, kv_;
+};
+
+/// Time derivative of the state (continuous model). Real-time safe.
+Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in,
+                   PlantState& x_dot) noexcept;
+
+/// Advance the state by dt_s with `substeps` RK4 steps; pressures are clamped to [p_vap, ∞) after each
+/// sub-step (cavitation). Fills `data` at the end state. Real-time safe.
+Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s,
+            int substeps) noexcept;
+
+}  // namespace loadersim
