@@ -70,11 +70,12 @@ endif()
 if(NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS loadersim_kinematics loadersim_plant loadersim_warnings EXPORT loadersimTargets
+  install(TARGETS loadersim_kinematics loadersim_plant loadersim_controller loadersim_warnings EXPORT loadersimTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY cpp/kinematics/include/ cpp/plant/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+  install(DIRECTORY cpp/kinematics/include/ cpp/plant/include/ cpp/controller/include/
+          DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
   configure_package_config_file(cmake/loadersimConfig.cmake.in
                                 ${CMAKE_CURRENT_BINARY_DIR}/loadersimConfig.cmake
