@@ -10,8 +10,9 @@ add_executable(loadersim_tests
   cpp/alloc_guard.cpp
   cpp/test_plant.cpp
   cpp/test_pid.cpp
+  cpp/test_closed_loop.cpp
 )
-target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim::plant loadersim::controller GTest::gtest GTest::gtest_main loadersim_warnings)
+target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim::plant loadersim::controller loadersim::sim GTest::gtest GTest::gtest_main loadersim_warnings)
 gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)
 
 # The exported package works for another CMake project: install into the build tree, then configure and

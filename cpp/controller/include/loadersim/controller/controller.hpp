@@ -1,0 +1,89 @@
+// Cascaded servo controller, one fixed step per sample (rate `rate_hz`), per actuator i:
+//
+//   F_ff[k]  = k_id·F_id,i(s_ref, ṡ_ref, s̈_ref)                 inverse-dynamics feed-forward (3.7)
+//   F_d[k]   = clamp(PID(s_ref,i − s_meas,i; ff = F_ff), −F_pull,max, F_push,max)      outer loop, pid.hpp
+//   F_m[k]   = A1·p1,meas − A2·p2,meas                           measured actuator force
+//   u_ff[k]  = k_flow·q_ref / (Kv·√Δp),  q_ref = A1·ṡ_ref,i,  Δp = PS − p1 (ṡ_ref ≥ 0) or p1 − PT (< 0),
+//              Δp ≥ Δp_min                                       flow feed-forward with the √-pressure correction
+//   u[k]     = clamp(K_F·(F_d − F_m) + u_ff, −1, 1)              inner force loop → valve command
+// `feedforward` switches both feed-forwards together; each has its own switch and gain as well. Anti-windup
+// acts on both saturations: the force-demand limit is the PID's own limit, and a valve at ±1 is reported to
+// the PID one sample later as an external saturation (it may then only shrink its integral).
+// The command computed at sample k is applied by the plant from sample k + 1 (one-sample computation delay,
+// modelled by the simulator). docs/controller.md writes these equations out for the python-control harness.
+#pragma once
+
+#include <array>
+
+#include "loadersim/controller/pid.hpp"
+#include "loadersim/plant/plant.hpp"
+
+namespace loadersim {
+
+struct AxisGains {
+  PidGains position;               // outer loop: m → N (its limits are set from the force capability)
+  double force_gain_per_n = 0.0;   // K_F: valve command per N of force error
+  double flow_ff_gain = 1.0;       // k_flow (1: the nominal valve model)
+  double id_ff_gain = 1.0;         // k_id (1: the nominal inverse dynamics)
+};
+
+struct ControllerParams {
+  double rate_hz = 2000.0;
+  std::array<AxisGains, 2> axis;
+  bool feedforward = true;         // master switch of both feed-forwards
+  bool flow_feedforward = true;
+  bool id_feedforward = true;
+  double force_limit_fraction = 0.9;  // F_d limited to this fraction of the stall force each way
+  double min_valve_drop_pa = 5e5;     // Δp floor of the √ correction
+
+  /// Hand-set gains for the default plant (docs/controller.md says how they were chosen; the tuning harness
+  /// replaces them).
+  static ControllerParams defaults();
+};
+
+struct ControllerInputs {
+  Vector2 s_ref = Vector2::Zero();      // reference lengths (2), m
+  Vector2 s_ref_dot = Vector2::Zero();  // (2), m/s
+  Vector2 s_ref_ddot = Vector2::Zero(); // (2), m/s²
+  Vector2 s_meas = Vector2::Zero();     // measured lengths (2), m
+  Eigen::Vector4d p_meas = Eigen::Vector4d::Zero();  // measured chamber pressures (4), Pa
+};
+
+struct ControllerOutputs {
+  Vector2 valve = Vector2::Zero();         // valve commands (2), −1..1
+  Vector2 force_demand = Vector2::Zero();  // F_d (2), N
+  Vector2 force_measured = Vector2::Zero();  // F_m (2), N
+  Vector2 force_ff = Vector2::Zero();      // F_ff (2), N
+  Vector2 valve_ff = Vector2::Zero();      // u_ff (2)
+  std::array<int, 2> valve_saturation{{0, 0}};  // +1 / −1 when the valve command was clipped
+  std::array<int, 2> force_saturation{{0, 0}};  // when the force demand was clipped
+};
+
+struct ControllerState {
+  std::array<PidState, 2> pid;
+  std::array<int, 2> valve_saturation{{0, 0}};  // of the previous sample, fed to the PID
+};
+
+class Controller {
+ public:
+  Controller();
+  /// Validates gains against the plant; not real-time safe. Errors name the field ("controller.…").
+  ConfigError configure(const Plant& plant, const ControllerParams& params);
+  const ControllerParams& params() const noexcept { return params_; }
+  const Plant& plant() const noexcept { return plant_; }
+  double dt_s() const noexcept { return 1.0 / params_.rate_hz; }
+  /// The outer-loop gains with the force limits this plant allows.
+  const std::array<PidGains, 2>& position_gains() const noexcept { return pid_gains_; }
+
+ private:
+  Plant plant_;
+  ControllerParams params_;
+  std::array<PidGains, 2> pid_gains_;
+};
+
+/// One controller sample. Real-time safe: noexcept, no allocation. kNonFiniteInput (outputs held at the
+/// previous command) when an input is not finite; the inverse-dynamics status otherwise.
+Status step(const Controller& controller, ControllerState& state, MechanismData& scratch,
+            const ControllerInputs& in, ControllerOutputs& out) noexcept;
+
+}  // namespace loadersim

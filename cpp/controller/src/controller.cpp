@@ -1,0 +1,106 @@
+#include "loadersim/controller/controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <string>
+
+namespace loadersim {
+
+ControllerParams ControllerParams::defaults() {
+  ControllerParams p;
+  // Hand-set for the default plant (docs/controller.md): an outer loop placed at ≈ 14 Hz on the nominal
+  // diagonal mass (PI, no D: the force loop supplies the damping), a force loop crossing over at ≈ 40 Hz
+  // (K_F·∂F/∂u ≈ 250 rad/s with ∂F/∂u ≈ βe·(A1·Kq1/V1 + A2·Kq2/V2) ≈ 2.4e7 N/s at mid-stroke), below the
+  // valve's 120 Hz and the one-sample delay. The tuning harness replaces them.
+  const double mass[2] = {500.0, 800.0};
+  const double w = 2.0 * 3.141592653589793 * 14.0;
+  for (int i = 0; i < 2; ++i) {
+    AxisGains& a = p.axis[i];
+    a.position.kp = mass[i] * w * w;
+    a.position.ki = a.position.kp * w / 8.0;
+    a.position.kd = 0.0;
+    a.position.tau_s = 1.0 / (2.0 * 3.141592653589793 * 150.0);
+    a.position.kt = w;
+    a.force_gain_per_n = 1.0e-5;
+  }
+  return p;
+}
+
+Controller::Controller() {
+  const ConfigError e = configure(Plant(), ControllerParams::defaults());
+  (void)e;
+}
+
+ConfigError Controller::configure(const Plant& plant, const ControllerParams& p) {
+  auto err = [](std::string f, std::string m) { return ConfigError{std::move(f), std::move(m)}; };
+  if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 1000.0))
+    return err("controller.rate_hz", "must be at least 1000 Hz (fixed-step servo loop)");
+  if (!(std::isfinite(p.force_limit_fraction) && p.force_limit_fraction > 0 && p.force_limit_fraction <= 1))
+    return err("controller.force_limit_fraction", "must be in (0, 1]");
+  if (!(std::isfinite(p.min_valve_drop_pa) && p.min_valve_drop_pa > 0))
+    return err("controller.min_valve_drop_pa", "must be positive");
+  std::array<PidGains, 2> g;
+  const SupplyParams& sp = plant.params().supply;
+  for (int i = 0; i < 2; ++i) {
+    const std::string f = std::string("controller.actuator") + (i == 0 ? "1" : "4") + ".";
+    const AxisGains& a = p.axis[i];
+    if (!a.position.valid()) return err(f + "position", "gains must be finite and >= 0 with tau_s > 0");
+    if (!(std::isfinite(a.force_gain_per_n) && a.force_gain_per_n >= 0))
+      return err(f + "force_gain_per_n", "must be >= 0");
+    if (!(std::isfinite(a.flow_ff_gain) && a.flow_ff_gain >= 0)) return err(f + "flow_ff_gain", "must be >= 0");
+    if (!(std::isfinite(a.id_ff_gain) && a.id_ff_gain >= 0)) return err(f + "id_ff_gain", "must be >= 0");
+    g[i] = a.position;
+    const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
+    g[i].u_max = p.force_limit_fraction * (A1 * sp.supply_pressure_pa - A2 * sp.tank_pressure_pa);
+    g[i].u_min = -p.force_limit_fraction * (A2 * sp.supply_pressure_pa - A1 * sp.tank_pressure_pa);
+  }
+  plant_ = plant;
+  params_ = p;
+  pid_gains_ = g;
+  return {};
+}
+
+Status step(const Controller& c, ControllerState& st, MechanismData& scratch, const ControllerInputs& in,
+            ControllerOutputs& out) noexcept {
+  if (!in.s_ref.allFinite() || !in.s_ref_dot.allFinite() || !in.s_ref_ddot.allFinite() ||
+      !in.s_meas.allFinite() || !in.p_meas.allFinite())
+    return Status::kNonFiniteInput;
+  const ControllerParams& p = c.params();
+  const Plant& plant = c.plant();
+  const double dt = c.dt_s();
+  Vector2 f_ff = Vector2::Zero();
+  if (p.feedforward && p.id_feedforward) {
+    const Status s = inverse_dynamics(plant.mechanism(), scratch, in.s_ref, in.s_ref_dot, in.s_ref_ddot);
+    if (s != Status::kOk) return s;
+    f_ff = scratch.F;
+  }
+  const SupplyParams& sp = plant.params().supply;
+  for (int i = 0; i < 2; ++i) {
+    const AxisGains& a = p.axis[i];
+    const double ff = a.id_ff_gain * f_ff(i);
+    const PidOutput o = pid_update(c.position_gains()[i], st.pid[i], in.s_ref(i), in.s_meas(i), dt, ff,
+                                   st.valve_saturation[i]);
+    const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
+    const double p1 = in.p_meas(2 * i), p2 = in.p_meas(2 * i + 1);
+    const double f_meas = A1 * p1 - A2 * p2;
+    double u_ff = 0.0;
+    if (p.feedforward && p.flow_feedforward) {
+      const double v = in.s_ref_dot(i);
+      const double dp = v >= 0 ? sp.supply_pressure_pa - p1 : p1 - sp.tank_pressure_pa;
+      u_ff = a.flow_ff_gain * A1 * v / (plant.valve_gain()(i) * std::sqrt(std::max(dp, p.min_valve_drop_pa)));
+    }
+    const double u_lin = a.force_gain_per_n * (o.u - f_meas) + u_ff;
+    const double u = std::clamp(u_lin, -1.0, 1.0);
+    out.valve(i) = u;
+    out.force_demand(i) = o.u;
+    out.force_measured(i) = f_meas;
+    out.force_ff(i) = ff;
+    out.valve_ff(i) = u_ff;
+    out.valve_saturation[i] = u_lin > 1.0 ? 1 : (u_lin < -1.0 ? -1 : 0);
+    out.force_saturation[i] = o.saturated ? (o.v > o.u ? 1 : -1) : 0;
+    st.valve_saturation[i] = out.valve_saturation[i];
+  }
+  return Status::kOk;
+}
+
+}  // namespace loadersim

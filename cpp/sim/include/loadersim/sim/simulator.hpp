@@ -1,0 +1,60 @@
+// Fixed-step closed-loop simulation: sensors → controller → (one-sample delay) → plant, everything logged per
+// controller sample into buffers the caller owns. Deterministic: the sensor noise comes from a seeded
+// generator, so two runs with the same inputs are bit-identical.
+#pragma once
+
+#include <cstdint>
+
+#include "loadersim/controller/controller.hpp"
+
+namespace loadersim {
+
+struct SensorParams {
+  double displacement_resolution_m = 1e-6;       // quantisation step of the length transducers
+  double displacement_noise_m = 2e-6;            // standard deviation, white
+  Vector2 displacement_offset_m = Vector2::Zero();
+  double pressure_resolution_pa = 100.0;
+  double pressure_noise_pa = 0.1e5;              // 0.1 bar standard deviation
+  Eigen::Vector4d pressure_offset_pa = Eigen::Vector4d::Zero();
+};
+
+struct SimulationParams {
+  int plant_substeps = 8;   // RK4 sub-steps per controller sample
+  std::uint64_t seed = 1;   // sensor noise
+};
+
+/// Buffers for N samples; each pointer is row-major with the shape given, or null to skip that channel.
+struct SimulationLog {
+  double* s = nullptr;            // (N, 2) actual lengths, m
+  double* s_dot = nullptr;        // (N, 2), m/s
+  double* s_measured = nullptr;   // (N, 2), m
+  double* force = nullptr;        // (N, 2) A1·p1 − A2·p2, N
+  double* force_demand = nullptr; // (N, 2), N
+  double* valve = nullptr;        // (N, 2) commands applied, −1..1
+  double* pressure = nullptr;     // (N, 4) chamber pressures, Pa
+  double* supply_power = nullptr; // (N) W
+  double* roll = nullptr;         // (N) rad, forward problem of the actual s
+  double* pitch = nullptr;        // (N) rad
+};
+
+class Simulator {
+ public:
+  Simulator();
+  ConfigError configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim);
+  const Controller& controller() const noexcept { return controller_; }
+  const SensorParams& sensors() const noexcept { return sensors_; }
+  const SimulationParams& params() const noexcept { return sim_; }
+
+ private:
+  Controller controller_;
+  SensorParams sensors_;
+  SimulationParams sim_;
+};
+
+/// Runs n samples at the controller rate starting at rest at s_ref[0] (consistent pressures), the reference
+/// given as (n, 2) arrays of s, ṡ, s̈. Returns the first non-ok status (and the sample it happened at in
+/// *failed_at) or kOk. Real-time-shaped: no allocation inside the loop.
+Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
+                const SimulationLog& log, int* failed_at) noexcept;
+
+}  // namespace loadersim

@@ -1,0 +1,167 @@
+// Controller ↔ plant: the closed loop follows a small (smooth) step and a 2 Hz sine in both axes; the
+// feed-forwards reduce the tracking error; the loop is deterministic, allocation-free, and its sub-stepping
+// converges (against a 10× finer run).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "alloc_guard.hpp"
+#include "loadersim/sim/simulator.hpp"
+
+namespace loadersim::test {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+struct Reference {
+  std::vector<double> s, sd, sdd;
+  explicit Reference(int n) : s(2 * n), sd(2 * n), sdd(2 * n) {}
+};
+
+// Minimum-jerk move of amplitude A starting at t0 over T seconds (value, rate, acceleration).
+void min_jerk(double t, double t0, double T, double A, double& x, double& xd, double& xdd) {
+  const double u = (t - t0) / T;
+  if (u <= 0) {
+    x = xd = xdd = 0;
+  } else if (u >= 1) {
+    x = A;
+    xd = xdd = 0;
+  } else {
+    x = A * (10 * u * u * u - 15 * u * u * u * u + 6 * u * u * u * u * u);
+    xd = A / T * (30 * u * u - 60 * u * u * u + 30 * u * u * u * u);
+    xdd = A / (T * T) * (60 * u - 180 * u * u + 120 * u * u * u);
+  }
+}
+
+Reference steps(int n, double dt) {
+  Reference r(n);
+  for (int k = 0; k < n; ++k) {
+    double x, xd, xdd;
+    min_jerk(k * dt, 0.1, 0.1, 0.005, x, xd, xdd);
+    r.s[2 * k] = 0.5 + x, r.sd[2 * k] = xd, r.sdd[2 * k] = xdd;
+    min_jerk(k * dt, 0.6, 0.1, -0.004, x, xd, xdd);
+    r.s[2 * k + 1] = 0.5 + x, r.sd[2 * k + 1] = xd, r.sdd[2 * k + 1] = xdd;
+  }
+  return r;
+}
+
+Reference sine(int n, double dt, double f_hz, double a1, double a4) {
+  Reference r(n);
+  const double w = 2 * kPi * f_hz;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    r.s[2 * k] = 0.5 + a1 * std::sin(w * t), r.sd[2 * k] = a1 * w * std::cos(w * t);
+    r.sdd[2 * k] = -a1 * w * w * std::sin(w * t);
+    r.s[2 * k + 1] = 0.5 + a4 * std::sin(w * t + 1.0), r.sd[2 * k + 1] = a4 * w * std::cos(w * t + 1.0);
+    r.sdd[2 * k + 1] = -a4 * w * w * std::sin(w * t + 1.0);
+  }
+  return r;
+}
+
+Simulator make_sim(bool feedforward, int substeps = 8) {
+  ControllerParams cp = ControllerParams::defaults();
+  cp.feedforward = feedforward;
+  Controller c;
+  EXPECT_TRUE(c.configure(Plant(), cp).ok());
+  Simulator sim;
+  SimulationParams sp;
+  sp.plant_substeps = substeps;
+  EXPECT_TRUE(sim.configure(c, SensorParams{}, sp).ok());
+  return sim;
+}
+
+std::vector<double> run(const Simulator& sim, const Reference& r, int n) {
+  std::vector<double> s(2 * n);
+  SimulationLog log;
+  log.s = s.data();
+  int failed = -2;
+  EXPECT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), log, &failed), Status::kOk) << failed;
+  return s;
+}
+
+double rms_error(const std::vector<double>& s, const Reference& r, int axis, int from, int to) {
+  double e2 = 0;
+  for (int k = from; k < to; ++k) e2 += std::pow(s[2 * k + axis] - r.s[2 * k + axis], 2);
+  return std::sqrt(e2 / (to - from));
+}
+
+TEST(ClosedLoop, FollowsASmallStepInBothAxes) {
+  const Simulator sim = make_sim(true);
+  const int n = 2400;  // 1.2 s at 2 kHz
+  const Reference r = steps(n, sim.controller().dt_s());
+  const std::vector<double> s = run(sim, r, n);
+  // actuator 1: 5 mm at 0.1 s; actuator 4: −4 mm at 0.6 s. Check overshoot and settling.
+  double peak1 = 0;
+  for (int k = 200; k < 1200; ++k) peak1 = std::max(peak1, s[2 * k] - 0.5);
+  EXPECT_LT(peak1, 0.005 * 1.10);
+  EXPECT_NEAR(s[2 * 1150], 0.505, 0.05e-3);  // 0.475 s: settled within 50 µm
+  double low4 = 0;
+  for (int k = 1200; k < n; ++k) low4 = std::min(low4, s[2 * k + 1] - 0.5);
+  EXPECT_GT(low4, -0.004 * 1.10);
+  EXPECT_NEAR(s[2 * (n - 1) + 1], 0.496, 0.05e-3);
+  EXPECT_NEAR(s[2 * (n - 1)], 0.505, 0.05e-3);  // the other axis held while this one moved
+}
+
+TEST(ClosedLoop, FollowsA2HzSineAndTheFeedForwardsReduceTheError) {
+  const int n = 4000;  // 2 s
+  const double a1 = 0.02, a4 = 0.015;
+  const Simulator with_ff = make_sim(true), without_ff = make_sim(false);
+  const Reference r = sine(n, with_ff.controller().dt_s(), 2.0, a1, a4);
+  const std::vector<double> s_ff = run(with_ff, r, n), s_fb = run(without_ff, r, n);
+  const double e1_ff = rms_error(s_ff, r, 0, n / 2, n), e4_ff = rms_error(s_ff, r, 1, n / 2, n);
+  const double e1_fb = rms_error(s_fb, r, 0, n / 2, n), e4_fb = rms_error(s_fb, r, 1, n / 2, n);
+  std::printf("2 Hz sine rms error: with feed-forward %.3f / %.3f mm, feedback alone %.3f / %.3f mm\n", 1e3 * e1_ff,
+              1e3 * e4_ff, 1e3 * e1_fb, 1e3 * e4_fb);
+  EXPECT_LT(e1_ff, 0.02 * a1 / std::sqrt(2.0));  // within 2 % of the reference RMS
+  EXPECT_LT(e4_ff, 0.02 * a4 / std::sqrt(2.0));
+  EXPECT_LT(e1_ff, 0.5 * e1_fb);
+  EXPECT_LT(e4_ff, 0.5 * e4_fb);
+  EXPECT_LT(e1_fb, 0.5 * a1 / std::sqrt(2.0));  // feedback alone still follows, if with lag
+}
+
+TEST(ClosedLoop, DeterministicAllocationFreeAndConvergedInSubSteps) {
+  const int n = 1000;
+  const Simulator sim = make_sim(true), fine = make_sim(true, 80);
+  const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.02, 0.015);
+  std::vector<double> a(2 * n), b(2 * n);
+  SimulationLog la, lb;
+  la.s = a.data();
+  lb.s = b.data();
+  std::size_t allocations = 1;
+  {
+    AllocationCounter counter;
+    EXPECT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), la, nullptr), Status::kOk);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  EXPECT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), lb, nullptr), Status::kOk);
+  for (int k = 0; k < 2 * n; ++k) ASSERT_EQ(a[k], b[k]) << k;  // bit-identical
+  const std::vector<double> c = run(fine, r, n);
+  double worst = 0;
+  for (int k = 0; k < 2 * n; ++k) worst = std::max(worst, std::abs(a[k] - c[k]));
+  std::printf("8 vs 80 RK4 sub-steps: max |Δs| = %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-6);
+}
+
+TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
+  const Controller c;
+  ControllerState st;
+  MechanismData scratch;
+  ControllerInputs in;
+  in.s_ref = in.s_meas = Vector2(0.5, 0.5);
+  ControllerOutputs out;
+  EXPECT_EQ(step(c, st, scratch, in, out), Status::kOk);
+  in.s_meas(1) = NAN;
+  EXPECT_EQ(step(c, st, scratch, in, out), Status::kNonFiniteInput);
+  ControllerParams p = ControllerParams::defaults();
+  p.rate_hz = 500;
+  Controller d;
+  EXPECT_EQ(d.configure(Plant(), p).field, "controller.rate_hz");
+  p = ControllerParams::defaults();
+  p.axis[1].position.tau_s = 0;
+  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator4.position");
+}
+
+}  // namespace
+}  // namespace loadersim::test
