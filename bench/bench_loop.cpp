@@ -46,7 +46,7 @@ void BM_PlantStep8(benchmark::State& state) {
 
 void BM_SimulatorRealTimeFactor(benchmark::State& state) {
   const Simulator sim;
-  const int n = 2000;  // 1 s at 2 kHz
+  const int n = 20000;  // 10 s at 2 kHz (the rest-state search at the start is included)
   std::vector<double> r(2 * n), rd(2 * n), rdd(2 * n), s(2 * n);
   for (int k = 0; k < n; ++k) {
     const double t = k * 5e-4, w = 2 * 3.141592653589793 * 2;
@@ -58,7 +58,7 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
   log.s = s.data();
   for (auto _ : state) benchmark::DoNotOptimize(simulate(sim, n, r.data(), rd.data(), rdd.data(), log, nullptr));
   state.counters["real_time_factor"] =
-      benchmark::Counter(1.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+      benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
 BENCHMARK(BM_ControllerStep)->Repetitions(9)->ReportAggregatesOnly(true);

@@ -59,7 +59,8 @@ Reference sine(int n, double dt, double f_hz, double a1, double a4) {
   return r;
 }
 
-Simulator make_sim(bool feedforward, int substeps = 8) {
+Simulator make_sim(bool feedforward, int substeps = SimulationParams{}.plant_substeps,
+                   MechanismUpdate update = SimulationParams{}.mechanism_update) {
   ControllerParams cp = ControllerParams::defaults();
   cp.feedforward = feedforward;
   Controller c;
@@ -67,6 +68,7 @@ Simulator make_sim(bool feedforward, int substeps = 8) {
   Simulator sim;
   SimulationParams sp;
   sp.plant_substeps = substeps;
+  sp.mechanism_update = update;
   EXPECT_TRUE(sim.configure(c, SensorParams{}, sp).ok());
   return sim;
 }
@@ -120,10 +122,14 @@ TEST(ClosedLoop, FollowsA2HzSineAndTheFeedForwardsReduceTheError) {
   EXPECT_LT(e1_fb, 0.5 * a1 / std::sqrt(2.0));  // feedback alone still follows, if with lag
 }
 
-TEST(ClosedLoop, DeterministicAllocationFreeAndConvergedInSubSteps) {
-  const int n = 1000;
-  const Simulator sim = make_sim(true), fine = make_sim(true, 80);
-  const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.02, 0.015);
+TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoupledRun) {
+  // The default scheme (few RK4 sub-steps, mass matrix and bias held per sample at the predicted mid-point)
+  // against the reference: 10× the sub-steps with the mechanism evaluated at every RK4 stage.
+  const int n = 2000;
+  const SimulationParams defaults;
+  const Simulator sim = make_sim(true);
+  const Simulator reference = make_sim(true, 10 * defaults.plant_substeps, MechanismUpdate::kEveryStage);
+  const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.05, 0.03);
   std::vector<double> a(2 * n), b(2 * n);
   SimulationLog la, lb;
   la.s = a.data();
@@ -137,11 +143,11 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndConvergedInSubSteps) {
   EXPECT_EQ(allocations, 0u);
   EXPECT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), lb, nullptr), Status::kOk);
   for (int k = 0; k < 2 * n; ++k) ASSERT_EQ(a[k], b[k]) << k;  // bit-identical
-  const std::vector<double> c = run(fine, r, n);
+  const std::vector<double> c = run(reference, r, n);
   double worst = 0;
   for (int k = 0; k < 2 * n; ++k) worst = std::max(worst, std::abs(a[k] - c[k]));
-  std::printf("8 vs 80 RK4 sub-steps: max |Δs| = %.3g m\n", worst);
-  EXPECT_LT(worst, 1e-6);
+  std::printf("default scheme vs 10x finer fully coupled run (2 Hz, 50/30 mm): max |ds| = %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-6);  // 1 µm on a 50 mm motion
 }
 
 TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {

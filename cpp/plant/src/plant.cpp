@@ -2,6 +2,7 @@
 // equations and docs/hydraulics.md for the sizing.
 #include "loadersim/plant/plant.hpp"
 
+#include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
 #include <sstream>
@@ -81,6 +82,13 @@ ConfigError Plant::configure(const Mechanism& mechanism, const HydraulicParams& 
       return err(fc + "cushion_length_m", "must be shorter than half the stroke (" + num(stroke(i)) + " m)");
     kv(i) = v.rated_flow_m3ps / std::sqrt(v.rated_drop_pa);
   }
+  for (int i = 0; i < 2; ++i) {
+    const double wv = 2.0 * kPi * p.valve[i].bandwidth_hz;
+    axis_[i].wv_sq = wv * wv;
+    axis_[i].two_zeta_wv = 2.0 * p.valve[i].damping * wv;
+    axis_[i].inv_stribeck_velocity = 1.0 / p.cylinder[i].stribeck_velocity_mps;
+    axis_[i].inv_friction_smoothing = 1.0 / p.cylinder[i].friction_smoothing_mps;
+  }
   mechanism_ = mechanism;
   params_ = p;
   a1_ = a1;
@@ -124,7 +132,7 @@ double root_in_pressure_range(const Plant& plant, Fn&& f) {
   double lo = plant.params().supply.tank_pressure_pa, hi = plant.params().supply.supply_pressure_pa;
   if (f(lo) <= 0) return lo;
   if (f(hi) >= 0) return hi;
-  for (int k = 0; k < 100; ++k) {
+  for (int k = 0; k < 48; ++k) {  // 2e7 Pa / 2^48: far below a pascal
     const double mid = 0.5 * (lo + hi);
     (f(mid) > 0 ? lo : hi) = mid;
   }
@@ -146,7 +154,7 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
     double p1 = 0, p2 = 0;
     auto pressures = [&](double xv) {
       p1 = p2 = 0.5 * (params_.supply.supply_pressure_pa + params_.supply.tank_pressure_pa);
-      for (int it = 0; it < 40; ++it) {
+      for (int it = 0; it < 6; ++it) {  // internal leakage is a small coupling: converges in a few passes
         p1 = root_in_pressure_range(*this, [&](double p) { return chamber_inflow(*this, i, true, xv, p) - c_il * (p - p2); });
         p2 = root_in_pressure_range(*this, [&](double p) { return chamber_inflow(*this, i, false, xv, p) + c_il * (p1 - p); });
       }
@@ -155,7 +163,7 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
     double lo = -0.5, hi = 0.5;
     const double F = md.F(i);
     if (pressures(lo) > F || pressures(hi) < F) return Status::kSingular;  // cannot hold this pose at rest
-    for (int k = 0; k < 60; ++k) {
+    for (int k = 0; k < 52; ++k) {  // spool position to ~2e-16
       const double mid = 0.5 * (lo + hi);
       (pressures(mid) < F ? lo : hi) = mid;
     }
@@ -168,9 +176,11 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
   return Status::kOk;
 }
 
-Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in,
-                   PlantState& xd) noexcept {
-  if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
+namespace {
+// Everything but the mechanics: valve, chambers, forces on the rods (into F), power bookkeeping.
+// `bookkeeping`: also write the forces, flows and powers into `data` (only needed at the end of a step).
+void hydraulics(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in, PlantState& xd,
+                Vector2& F, bool bookkeeping) noexcept {
   const HydraulicParams& P = plant.params();
   const double PT = P.supply.tank_pressure_pa;
   const double PS = in.supply_on ? P.supply.supply_pressure_pa : PT;
@@ -178,7 +188,6 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
   const double p_vap = P.supply.vapour_pressure_pa;
   double q_supply = 0, q_return = 0, loss_valve = 0, loss_leak = 0, loss_relief = 0, loss_fric = 0, p_stop = 0;
   double p_comp = 0;
-  Vector2 F;
   for (int i = 0; i < 2; ++i) {
     const ValveParams& V = P.valve[i];
     const CylinderParams& C = P.cylinder[i];
@@ -187,43 +196,51 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
     const double xv = x(state::kSpool + i), xvd = x(state::kSpoolRate + i);
     // spool: 2nd order, command saturated first
     const double u = std::clamp(in.valve(i), -1.0, 1.0);
-    const double wv = 2.0 * kPi * V.bandwidth_hz;
+    const Plant::AxisConstants& k = plant.axis_constants(i);
     xd(state::kSpool + i) = xvd;
-    xd(state::kSpoolRate + i) = wv * wv * (u - xv) - 2.0 * V.damping * wv * xvd;
+    xd(state::kSpoolRate + i) = k.wv_sq * (u - xv) - k.two_zeta_wv * xvd;
     // metering lands (spool travel ends at ±1)
     const double o = std::clamp(xv, -1.0, 1.0);
     const double o_pa = std::max(o - V.lap, 0.0), o_bt = o_pa;
     const double o_pb = std::max(-o - V.lap, 0.0), o_at = o_pb;
     const double kv = plant.valve_gain()(i), lam = V.laminar_drop_pa, kc = V.null_leakage_m3ps_pa;
-    const double q_pa = kv * o_pa * sqrt_reg(PS - p1, lam), q_at = kv * o_at * sqrt_reg(p1 - PT, lam);
-    const double q_pb = kv * o_pb * sqrt_reg(PS - p2, lam), q_bt = kv * o_bt * sqrt_reg(p2 - PT, lam);
+    // at most two lands are open at a time: skip the closed ones (their flow is exactly 0)
+    const double q_pa = o_pa > 0 ? kv * o_pa * sqrt_reg(PS - p1, lam) : 0.0;
+    const double q_bt = o_bt > 0 ? kv * o_bt * sqrt_reg(p2 - PT, lam) : 0.0;
+    const double q_pb = o_pb > 0 ? kv * o_pb * sqrt_reg(PS - p2, lam) : 0.0;
+    const double q_at = o_at > 0 ? kv * o_at * sqrt_reg(p1 - PT, lam) : 0.0;
     const double n1p = kc * (PS - p1), n1t = kc * (p1 - PT), n2p = kc * (PS - p2), n2t = kc * (p2 - PT);
     const double q1 = q_pa - q_at + n1p - n1t, q2 = q_pb - q_bt + n2p - n2t;
     const double rv1 = P.supply.relief_gain_m3ps_pa * std::max(p1 - P.supply.relief_pressure_pa, 0.0);
     const double rv2 = P.supply.relief_gain_m3ps_pa * std::max(p2 - P.supply.relief_pressure_pa, 0.0);
     const double q_il = C.internal_leakage_m3ps_pa * (p1 - p2);
-    const Eigen::Vector2d vol = plant.volumes(i, s);
     const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
-    double dp1 = beta / vol.x() * (q1 - A1 * v - q_il - rv1);
-    double dp2 = beta / vol.y() * (q2 + A2 * v + q_il - rv2);
+    const double xp = s - plant.retracted_length_m()(i), L = plant.stroke_m()(i);
+    // chamber volumes as in Plant::volumes(), inlined
+    const double vol1 = std::max(C.dead_volume_cap_m3 + A1 * xp, 0.5 * C.dead_volume_cap_m3);
+    const double vol2 = std::max(C.dead_volume_rod_m3 + A2 * (L - xp), 0.5 * C.dead_volume_rod_m3);
+    double dp1 = beta / vol1 * (q1 - A1 * v - q_il - rv1);
+    double dp2 = beta / vol2 * (q2 + A2 * v + q_il - rv2);
     if (p1 <= p_vap && dp1 < 0) dp1 = 0;  // cavitation: the chamber does not go below vapour pressure
     if (p2 <= p_vap && dp2 < 0) dp2 = 0;
     xd(state::kP + 2 * i) = dp1;
     xd(state::kP + 2 * i + 1) = dp2;
-    p_comp += (p1 * vol.x() * dp1 + p2 * vol.y() * dp2) / beta;
+    if (bookkeeping) p_comp += (p1 * vol1 * dp1 + p2 * vol2 * dp2) / beta;
     // forces on the piston rod
     const double f_hyd = A1 * p1 - A2 * p2;
-    const double f_fric =
-        (C.coulomb_n + (C.static_n - C.coulomb_n) * std::exp(-(v / C.stribeck_velocity_mps) * (v / C.stribeck_velocity_mps))) *
-            std::tanh(v / C.friction_smoothing_mps) +
-        C.viscous_nspm * v;
-    const double xp = s - plant.retracted_length_m()(i), L = plant.stroke_m()(i), lc = C.cushion_length_m;
+    // exp(−36) and 1 − tanh(20) are below double precision: skip the calls where they cannot matter.
+    const double vs = v * k.inv_stribeck_velocity, ve = v * k.inv_friction_smoothing;
+    const double stribeck = std::abs(vs) < 6.0 ? (C.static_n - C.coulomb_n) * std::exp(-vs * vs) : 0.0;
+    const double sgn = std::abs(ve) < 20.0 ? std::tanh(ve) : (ve > 0 ? 1.0 : -1.0);
+    const double f_fric = (C.coulomb_n + stribeck) * sgn + C.viscous_nspm * v;
+    const double lc = C.cushion_length_m;
     double f_stop = 0;
     if (xp < 0) f_stop = std::max(0.0, -C.end_stop_stiffness_npm * xp - C.end_stop_damping_nspm * v);
     if (xp > L) f_stop = std::min(0.0, -C.end_stop_stiffness_npm * (xp - L) - C.end_stop_damping_nspm * v);
     if (lc > 0 && xp < lc && v < 0) f_stop += -C.cushion_damping_nspm * (1.0 - std::max(xp, 0.0) / lc) * v;
     if (lc > 0 && xp > L - lc && v > 0) f_stop += -C.cushion_damping_nspm * (1.0 - std::max(L - xp, 0.0) / lc) * v;
     F(i) = f_hyd - f_fric + f_stop;
+    if (!bookkeeping) continue;
     data.force_hydraulic(i) = f_hyd;
     data.force_friction(i) = f_fric;
     data.force_end_stop(i) = f_stop;
@@ -239,6 +256,7 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
     loss_fric += f_fric * v;
     p_stop += -f_stop * v;
   }
+  if (!bookkeeping) return;
   data.force_total = F;
   data.supply_flow_m3ps = q_supply;
   data.return_flow_m3ps = q_return;
@@ -249,6 +267,20 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
   data.friction_loss_w = loss_fric;
   data.end_stop_power_w = p_stop;
   data.compression_power_w = p_comp;
+}
+
+// The mechanics frozen over one step: s̈ = M⁻¹·(F − bias) with M⁻¹ and bias from the start of the step.
+struct FrozenMechanics {
+  Matrix2 M_inv;
+  Vector2 bias;
+};
+}  // namespace
+
+Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in,
+                   PlantState& xd) noexcept {
+  if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
+  Vector2 F;
+  hydraulics(plant, data, x, in, xd, F, true);
   const Status st = forward_dynamics(plant.mechanism(), data.mech, x.segment<2>(state::kS),
                                      x.segment<2>(state::kSDot), F);
   data.status = st;
@@ -258,25 +290,58 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
   return Status::kOk;
 }
 
-Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s,
-            int substeps) noexcept {
+namespace {
+Status derivatives_frozen(const Plant& plant, PlantData& data, const FrozenMechanics& mech, const PlantState& x,
+                          const PlantInputs& in, PlantState& xd, bool bookkeeping) noexcept {
+  if (!x.allFinite()) return Status::kNonFiniteResult;
+  Vector2 F;
+  hydraulics(plant, data, x, in, xd, F, bookkeeping);
+  xd.segment<2>(state::kS) = x.segment<2>(state::kSDot);
+  xd.segment<2>(state::kSDot) = mech.M_inv * (F - mech.bias);
+  return Status::kOk;
+}
+}  // namespace
+
+Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
+            MechanismUpdate update) noexcept {
   if (!(dt_s > 0) || !std::isfinite(dt_s) || substeps < 1) return Status::kNonFiniteInput;
+  if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
   const double h = dt_s / substeps;
   const double p_vap = plant.params().supply.vapour_pressure_pa;
   PlantState k1, k2, k3, k4, xt;
+  FrozenMechanics frozen;
+  if (update == MechanismUpdate::kEveryStep) {
+    // M and bias at the predicted mid-point of the step (s + ṡ·dt/2, ṡ + s̈·dt/2 with the last known s̈), so that
+    // holding them over the step costs second-order, not first-order, error.
+    const Vector2 sd = x.segment<2>(state::kSDot);
+    const Vector2 s_mid = x.segment<2>(state::kS) + 0.5 * dt_s * sd;
+    const Vector2 sd_mid = sd + 0.5 * dt_s * data.s_ddot;
+    const Status st = inverse_dynamics(plant.mechanism(), data.mech, s_mid, sd_mid, Vector2::Zero());
+    if (st != Status::kOk) return st;
+    frozen.bias = data.mech.F;
+    const double det = data.mech.M.determinant();
+    if (!(det > 0)) return Status::kSingular;
+    frozen.M_inv = data.mech.M.inverse();
+  }
+  auto f = [&](const PlantState& xs, PlantState& out, bool bookkeeping = false) {
+    return update == MechanismUpdate::kEveryStage ? derivatives(plant, data, xs, in, out)
+                                                  : derivatives_frozen(plant, data, frozen, xs, in, out, bookkeeping);
+  };
   for (int n = 0; n < substeps; ++n) {
-    Status st = derivatives(plant, data, x, in, k1);
+    Status st = f(x, k1);
     if (st != Status::kOk) return st;
     xt = x + 0.5 * h * k1;
-    if ((st = derivatives(plant, data, xt, in, k2)) != Status::kOk) return st;
+    if ((st = f(xt, k2)) != Status::kOk) return st;
     xt = x + 0.5 * h * k2;
-    if ((st = derivatives(plant, data, xt, in, k3)) != Status::kOk) return st;
+    if ((st = f(xt, k3)) != Status::kOk) return st;
     xt = x + h * k3;
-    if ((st = derivatives(plant, data, xt, in, k4)) != Status::kOk) return st;
+    if ((st = f(xt, k4)) != Status::kOk) return st;
     x += (h / 6.0) * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
     x.segment<4>(state::kP) = x.segment<4>(state::kP).cwiseMax(p_vap);
   }
-  return derivatives(plant, data, x, in, k1);  // data at the end state
+  const Status st = f(x, k1, true);  // data at the end state
+  data.s_ddot = k1.segment<2>(state::kSDot);
+  return st;
 }
 
 }  // namespace loadersim

@@ -15,8 +15,18 @@ struct Rng {
     return z ^ (z >> 31);
   }
   double uniform() noexcept { return (static_cast<double>(next() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
+  // Box–Muller gives two independent samples per draw; keep the second for the next call.
+  double spare = 0.0;
+  bool has_spare = false;
   double gauss() noexcept {
-    return std::sqrt(-2.0 * std::log(uniform())) * std::cos(6.283185307179586 * uniform());
+    if (has_spare) {
+      has_spare = false;
+      return spare;
+    }
+    const double r = std::sqrt(-2.0 * std::log(uniform())), a = 6.283185307179586 * uniform();
+    spare = r * std::sin(a);
+    has_spare = true;
+    return r * std::cos(a);
   }
 };
 
@@ -50,7 +60,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   const Plant& plant = ctl.plant();
   const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
-  Rng rng{sim.params().seed};
+  Rng rng{sim.params().seed, 0.0, false};
   PlantState x;
   const Status st0 = plant.rest_state(Vector2(s_ref[0], s_ref[1]), x);  // not real-time, once before the loop
   if (st0 != Status::kOk) {
@@ -83,7 +93,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       log.valve[2 * k] = pin.valve(0);
       log.valve[2 * k + 1] = pin.valve(1);
     }
-    const Status sp_st = step(plant, pdata, x, pin, dt, sim.params().plant_substeps);
+    const Status sp_st = step(plant, pdata, x, pin, dt, sim.params().plant_substeps, sim.params().mechanism_update);
     if (sc != Status::kOk || sp_st != Status::kOk) {
       if (failed_at) *failed_at = k;
       return sc != Status::kOk ? sc : sp_st;

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 #include <array>
+#include <cstdint>
 
 #include "loadersim/kinematics/mechanism.hpp"
 
@@ -78,6 +79,7 @@ struct PlantInputs {
 /// Everything the last evaluation computed (per actuator where shaped (2)).
 struct PlantData {
   MechanismData mech;
+  Vector2 s_ddot = Vector2::Zero();           // actuator accelerations at the end of the last step (2), m/s²
   Vector2 force_hydraulic = Vector2::Zero();  // A1·p1 − A2·p2 (2), N
   Vector2 force_friction = Vector2::Zero();   // (2), N, opposing motion
   Vector2 force_end_stop = Vector2::Zero();   // end stops and cushions (2), N
@@ -110,6 +112,12 @@ class Plant {
   const Vector2& stroke_m() const noexcept { return stroke_; }
   const Vector2& retracted_length_m() const noexcept { return s_retracted_; }
   const Vector2& valve_gain() const noexcept { return kv_; }  // Kv (2), m³/(s·√Pa)
+  /// Per-axis constants derived at configure() so the derivative only multiplies.
+  struct AxisConstants {
+    double wv_sq = 0, two_zeta_wv = 0;                           // spool: ωv², 2ζv·ωv
+    double inv_stribeck_velocity = 0, inv_friction_smoothing = 0;  // 1/v_S, 1/ε
+  };
+  const AxisConstants& axis_constants(int i) const noexcept { return axis_[i]; }
 
   /// Chamber volumes (cap, rod) of actuator i at length s, m³ (bounded below by half the dead volume).
   Eigen::Vector2d volumes(int i, double s) const noexcept;
@@ -126,15 +134,23 @@ class Plant {
   Mechanism mechanism_;
   HydraulicParams params_;
   Vector2 a1_, a2_, stroke_, s_retracted_, kv_;
+  std::array<AxisConstants, 2> axis_{};
 };
 
 /// Time derivative of the state (continuous model). Real-time safe.
 Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in,
                    PlantState& x_dot) noexcept;
 
+/// How often the mechanism's mass matrix and bias forces are evaluated inside step().
+enum class MechanismUpdate : std::uint8_t {
+  kEveryStage = 0,  // at every RK4 stage: the full coupled model (reference; 4 evaluations per sub-step)
+  kEveryStep = 1,   // once per step, held over its sub-steps (M and bias change < 0.1 % in 0.5 ms);
+                    // the hydraulic states are still sub-stepped. The simulator's default.
+};
+
 /// Advance the state by dt_s with `substeps` RK4 steps; pressures are clamped to [p_vap, ∞) after each
-/// sub-step (cavitation). Fills `data` at the end state. Real-time safe.
-Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s,
-            int substeps) noexcept;
+/// sub-step (cavitation). Fills `data` at the end state (its `mech` only with kEveryStage). Real-time safe.
+Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
+            MechanismUpdate update = MechanismUpdate::kEveryStage) noexcept;
 
 }  // namespace loadersim

@@ -19,7 +19,8 @@ struct SensorParams {
 };
 
 struct SimulationParams {
-  int plant_substeps = 8;   // RK4 sub-steps per controller sample
+  int plant_substeps = 2;   // RK4 sub-steps per controller sample
+  MechanismUpdate mechanism_update = MechanismUpdate::kEveryStep;  // see plant.hpp; kEveryStage = reference
   std::uint64_t seed = 1;   // sensor noise
 };
 
