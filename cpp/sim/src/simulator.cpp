@@ -36,8 +36,8 @@ double quantise(double v, double step) noexcept { return step > 0 ? step * std::
 
 Simulator::Simulator() { (void)configure(Controller(), SensorParams{}, SimulationParams{}); }
 
-ConfigError Simulator::configure(const Controller& controller, const SensorParams& sensors,
-                                 const SimulationParams& sim) {
+ConfigError Simulator::configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim,
+                                 const SupervisorParams& supervisor) {
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
   if (!nonneg(sensors.displacement_resolution_m)) return {"sensors.displacement_resolution_m", "must be >= 0"};
   if (!nonneg(sensors.displacement_noise_m)) return {"sensors.displacement_noise_m", "must be >= 0"};
@@ -46,23 +46,27 @@ ConfigError Simulator::configure(const Controller& controller, const SensorParam
   if (!nonneg(sensors.pressure_noise_pa)) return {"sensors.pressure_noise_pa", "must be >= 0"};
   if (!sensors.pressure_offset_pa.allFinite()) return {"sensors.pressure_offset_pa", "must be finite"};
   if (sim.plant_substeps < 1 || sim.plant_substeps > 1000) return {"simulation.plant_substeps", "must be in [1, 1000]"};
-  controller_ = controller;
+  Supervisor sup;
+  if (ConfigError e = sup.configure(controller, supervisor)) return e;
+  supervisor_ = sup;
   sensors_ = sensors;
   sim_ = sim;
   return {};
 }
 
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
-                const SimulationLog& log, int* failed_at) noexcept {
+                const SimulationLog& log, int* failed_at, const Scenario& sc, SimulationSummary* summary) noexcept {
   if (failed_at) *failed_at = -1;
   if (n <= 0) return Status::kOk;
-  const Controller& ctl = sim.controller();
+  const Supervisor& sup = sim.supervisor();
+  const Controller& ctl = sup.controller();
   const Plant& plant = ctl.plant();
   const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
   Rng rng{sim.params().seed, 0.0, false};
+  const Vector2 s0 = sc.start == MotionState::kEngaged ? Vector2(s_ref[0], s_ref[1]) : sup.park_lengths();
   PlantState x;
-  const Status st0 = plant.rest_state(Vector2(s_ref[0], s_ref[1]), x);  // not real-time, once before the loop
+  const Status st0 = plant.rest_state(s0, x);  // not real-time, once before the loop
   if (st0 != Status::kOk) {
     if (failed_at) *failed_at = 0;
     return st0;
@@ -70,42 +74,63 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   PlantData pdata;
   PlantInputs pin;
   pin.valve = x.segment<2>(state::kSpool);  // the valve starts where the rest state holds it
-  ControllerState cstate;
-  ControllerInputs cin;
-  ControllerOutputs cout;
+  ServoState servo;
+  servo_reset(sup, servo, sc.start, s0);
+  ServoInputs sin;
+  ServoOutputs sout;
   MechanismData scratch, pose;
-  // Pre-load the integrators with the holding force so that the first sample is bumpless.
-  for (int i = 0; i < 2; ++i) cstate.pid[i].integral = 0.0;
+  double stuck_value = 0.0;
+  Status result = Status::kOk;
   for (int k = 0; k < n; ++k) {
+    if (k == sc.supply_lost_at) pin.supply_on = false;
     // measure
+    ControllerInputs& cin = sin.controller;
     for (int i = 0; i < 2; ++i)
       cin.s_meas(i) = quantise(x(state::kS + i) + sp.displacement_offset_m(i) + sp.displacement_noise_m * rng.gauss(),
                                sp.displacement_resolution_m);
+    if (sc.sensor_stuck_at >= 0 && k >= sc.sensor_stuck_at) {
+      if (k == sc.sensor_stuck_at) stuck_value = cin.s_meas(sc.stuck_axis);
+      cin.s_meas(sc.stuck_axis) = stuck_value;
+    }
+    if (sc.sensor_jump_at >= 0 && k >= sc.sensor_jump_at) cin.s_meas(sc.jump_axis) += sc.sensor_jump_m;
     for (int j = 0; j < 4; ++j)
       cin.p_meas(j) = quantise(x(state::kP + j) + sp.pressure_offset_pa(j) + sp.pressure_noise_pa * rng.gauss(),
                                sp.pressure_resolution_pa);
+    const HydraulicParams& hp = plant.params();
+    sin.supervisor.supply_pressure_pa =
+        (pin.supply_on ? hp.supply.supply_pressure_pa : hp.supply.tank_pressure_pa) + sp.pressure_noise_pa * rng.gauss();
+    sin.supervisor.engage = k == sc.engage_at;
+    sin.supervisor.park = k == sc.park_at;
+    sin.supervisor.off = k == sc.off_at;
+    sin.supervisor.reset = k == sc.reset_at;
+    sin.supervisor.hold = k == sc.hold_at;
+    sin.supervisor.last_step_duration_s = k == sc.overrun_at ? 2.0 * dt : 0.0;
     cin.s_ref = Vector2(s_ref[2 * k], s_ref[2 * k + 1]);
     cin.s_ref_dot = Vector2(s_ref_dot[2 * k], s_ref_dot[2 * k + 1]);
     cin.s_ref_ddot = Vector2(s_ref_ddot[2 * k], s_ref_ddot[2 * k + 1]);
-    const Status sc = step(ctl, cstate, scratch, cin, cout);
+    const Status sc_st = servo_step(sup, servo, scratch, sin, sout);
     // log what the plant sees during this sample: the command of the previous sample (one-sample delay)
     if (log.valve) {
       log.valve[2 * k] = pin.valve(0);
       log.valve[2 * k + 1] = pin.valve(1);
     }
     const Status sp_st = step(plant, pdata, x, pin, dt, sim.params().plant_substeps, sim.params().mechanism_update);
-    if (sc != Status::kOk || sp_st != Status::kOk) {
-      if (failed_at) *failed_at = k;
-      return sc != Status::kOk ? sc : sp_st;
+    if (sp_st != Status::kOk || (sc_st != Status::kOk && result == Status::kOk)) {
+      if (failed_at && *failed_at < 0) *failed_at = k;
+      result = sp_st != Status::kOk ? sp_st : sc_st;
+      if (sp_st != Status::kOk) break;  // the plant cannot go on; a controller failure is held by the supervisor
     }
-    pin.valve = cout.valve;
+    pin.valve = sout.controller.valve;
     if (log.s) for (int i = 0; i < 2; ++i) log.s[2 * k + i] = x(state::kS + i);
     if (log.s_dot) for (int i = 0; i < 2; ++i) log.s_dot[2 * k + i] = x(state::kSDot + i);
     if (log.s_measured) for (int i = 0; i < 2; ++i) log.s_measured[2 * k + i] = cin.s_meas(i);
     if (log.force) for (int i = 0; i < 2; ++i) log.force[2 * k + i] = pdata.force_hydraulic(i);
-    if (log.force_demand) for (int i = 0; i < 2; ++i) log.force_demand[2 * k + i] = cout.force_demand(i);
+    if (log.force_demand) for (int i = 0; i < 2; ++i) log.force_demand[2 * k + i] = sout.controller.force_demand(i);
+    if (log.s_ref_applied) for (int i = 0; i < 2; ++i) log.s_ref_applied[2 * k + i] = sout.s_ref_applied(i);
     if (log.pressure) for (int j = 0; j < 4; ++j) log.pressure[4 * k + j] = x(state::kP + j);
     if (log.supply_power) log.supply_power[k] = pdata.supply_power_w;
+    if (log.state) log.state[k] = static_cast<std::uint8_t>(servo.report.state);
+    if (log.faults) log.faults[k] = servo.report.faults;
     if (log.roll || log.pitch) {
       if (forward(plant.mechanism(), pose, x.segment<2>(state::kS)) == Status::kOk) {
         if (log.roll) log.roll[k] = pose.roll_rad;
@@ -113,7 +138,11 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       }
     }
   }
-  return Status::kOk;
+  if (summary) {
+    summary->report = servo.report;
+    summary->failed_at = failed_at ? *failed_at : -1;
+  }
+  return result;
 }
 
 }  // namespace loadersim

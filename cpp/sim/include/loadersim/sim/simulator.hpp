@@ -5,7 +5,7 @@
 
 #include <cstdint>
 
-#include "loadersim/controller/controller.hpp"
+#include "loadersim/controller/supervisor.hpp"
 
 namespace loadersim {
 
@@ -36,18 +36,40 @@ struct SimulationLog {
   double* supply_power = nullptr; // (N) W
   double* roll = nullptr;         // (N) rad, forward problem of the actual s
   double* pitch = nullptr;        // (N) rad
+  double* s_ref_applied = nullptr;  // (N, 2) the reference after the supervisor's limits, m
+  std::uint8_t* state = nullptr;  // (N) MotionState
+  std::uint32_t* faults = nullptr;  // (N) latched fault word
+};
+
+/// Commands and injected faults at given samples (−1: never), for tests and studies.
+struct Scenario {
+  MotionState start = MotionState::kEngaged;  // kEngaged: at rest at s_ref[0]; kParked: at park, engage needed
+  int engage_at = -1, park_at = -1, off_at = -1, reset_at = -1, hold_at = -1;
+  int supply_lost_at = -1;                 // the pump stops
+  int sensor_stuck_at = -1, stuck_axis = 0;  // a length reading freezes
+  int sensor_jump_at = -1, jump_axis = 0;    // a length reading jumps
+  double sensor_jump_m = 0.05;
+  int overrun_at = -1;                     // one step reports twice its budget
+};
+
+/// What a run ends with.
+struct SimulationSummary {
+  SupervisorReport report;
+  int failed_at = -1;   // sample of a non-ok status, or −1
 };
 
 class Simulator {
  public:
   Simulator();
-  ConfigError configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim);
-  const Controller& controller() const noexcept { return controller_; }
+  ConfigError configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim,
+                        const SupervisorParams& supervisor = SupervisorParams{});
+  const Controller& controller() const noexcept { return supervisor_.controller(); }
+  const Supervisor& supervisor() const noexcept { return supervisor_; }
   const SensorParams& sensors() const noexcept { return sensors_; }
   const SimulationParams& params() const noexcept { return sim_; }
 
  private:
-  Controller controller_;
+  Supervisor supervisor_;
   SensorParams sensors_;
   SimulationParams sim_;
 };
@@ -56,6 +78,7 @@ class Simulator {
 /// given as (n, 2) arrays of s, ṡ, s̈. Returns the first non-ok status (and the sample it happened at in
 /// *failed_at) or kOk. Real-time-shaped: no allocation inside the loop.
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
-                const SimulationLog& log, int* failed_at) noexcept;
+                const SimulationLog& log, int* failed_at, const Scenario& scenario = Scenario{},
+                SimulationSummary* summary = nullptr) noexcept;
 
 }  // namespace loadersim

@@ -1,0 +1,272 @@
+// Supervisor: every transition; the reference limits (clamped and counted, never passed on); each check trips
+// on its fault and reacts as docs/safety.md says, within its bounds (park with |a(O_k)| ≤ 0.3 g; valves to
+// null within one sample).
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <vector>
+
+#include "loadersim/sim/simulator.hpp"
+
+namespace loadersim::test {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+
+struct Trace {
+  std::vector<double> s, s_ref, valve;
+  std::vector<std::uint8_t> state;
+  std::vector<std::uint32_t> faults;
+  SimulationSummary summary;
+  Status status = Status::kOk;
+  int n = 0;
+  MotionState at(int k) const { return static_cast<MotionState>(state[k]); }
+  int first(MotionState m, int from = 0) const {
+    for (int k = from; k < n; ++k)
+      if (at(k) == m) return k;
+    return -1;
+  }
+};
+
+struct Ref {
+  std::vector<double> s, sd, sdd;
+};
+
+Ref sine_ref(int n, double dt, double a1, double a4, double f_hz) {
+  Ref r{std::vector<double>(2 * n), std::vector<double>(2 * n), std::vector<double>(2 * n)};
+  const double w = 2 * kPi * f_hz;
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    r.s[2 * k] = 0.5 + a1 * std::sin(w * t), r.sd[2 * k] = a1 * w * std::cos(w * t),
+            r.sdd[2 * k] = -a1 * w * w * std::sin(w * t);
+    r.s[2 * k + 1] = 0.5 + a4 * std::sin(w * t), r.sd[2 * k + 1] = a4 * w * std::cos(w * t),
+                r.sdd[2 * k + 1] = -a4 * w * w * std::sin(w * t);
+  }
+  return r;
+}
+
+Simulator make(const SupervisorParams& sp = SupervisorParams{}, const SensorParams& sensors = SensorParams{}) {
+  Simulator sim;
+  const ConfigError e = sim.configure(Controller(), sensors, SimulationParams{}, sp);
+  EXPECT_TRUE(e.ok()) << e.what();
+  return sim;
+}
+
+Trace run(const Simulator& sim, const Ref& r, const Scenario& sc) {
+  Trace out;
+  out.n = static_cast<int>(r.s.size() / 2);
+  out.s.resize(r.s.size());
+  out.s_ref.resize(r.s.size());
+  out.valve.resize(r.s.size());
+  out.state.resize(out.n);
+  out.faults.resize(out.n);
+  SimulationLog log;
+  log.s = out.s.data();
+  log.s_ref_applied = out.s_ref.data();
+  log.valve = out.valve.data();
+  log.state = out.state.data();
+  log.faults = out.faults.data();
+  int failed = -1;
+  out.status = simulate(sim, out.n, r.s.data(), r.sd.data(), r.sdd.data(), log, &failed, sc, &out.summary);
+  return out;
+}
+
+// Largest |a(O_k)| over samples [from, to), from second differences of the forward problem on the true s.
+double max_com_accel(const Simulator& sim, const Trace& r, int from, int to) {
+  const Mechanism& m = sim.controller().plant().mechanism();
+  const double dt = sim.controller().dt_s();
+  auto com = [&](int k) {
+    MechanismData d;
+    EXPECT_EQ(forward(m, d, Vector2(r.s[2 * k], r.s[2 * k + 1])), Status::kOk);
+    return Eigen::Vector3d(d.origin + d.R * m.params().platform_com_m);
+  };
+  double worst = 0;
+  for (int k = std::max(from, 1); k < std::min(to, r.n - 1); ++k)
+    worst = std::max(worst, ((com(k + 1) - 2.0 * com(k) + com(k - 1)) / (dt * dt)).norm());
+  return worst;
+}
+
+TEST(Supervisor, EngageFromParkedRampsToTheReferenceThenParksAndSwitchesOff) {
+  const Simulator sim = make();
+  const double dt = sim.controller().dt_s();
+  const int n = 12000;  // 6 s
+  Ref r = sine_ref(n, dt, 0.01, 0.008, 0.5);
+  Scenario sc;
+  sc.start = MotionState::kParked;
+  sc.engage_at = 100;
+  sc.park_at = 8000;
+  sc.off_at = 11500;
+  const Trace out = run(sim, r, sc);
+  ASSERT_EQ(out.status, Status::kOk);
+  EXPECT_EQ(out.at(50), MotionState::kParked);
+  EXPECT_EQ(out.at(101), MotionState::kEngaging);
+  const int engaged = out.first(MotionState::kEngaged);
+  ASSERT_GT(engaged, 0);
+  // phase 1 holds at park for the pressure-up time, then the ramp moves at the engage speed at most
+  EXPECT_GE((engaged - 100) * dt, sim.supervisor().params().engage_pressure_time_s);
+  for (int k = 101; k < engaged; ++k) {
+    const double v = std::abs(out.s_ref[2 * k] - out.s_ref[2 * (k - 1)]) / dt;
+    EXPECT_LE(v, sim.supervisor().params().engage_speed_mps + 1e-9) << k;
+  }
+  EXPECT_LT(engaged * dt, 2.0);  // bounded: pressure-up plus a 10 mm ramp
+  // after engaging the reference is followed
+  EXPECT_NEAR(out.s_ref[2 * 6000], r.s[2 * 6000], 1e-6);
+  EXPECT_EQ(out.at(8001), MotionState::kParking);
+  const int parked = out.first(MotionState::kParked, 8001);
+  ASSERT_GT(parked, 0);
+  EXPECT_LT((parked - 8000) * dt, 2.0);
+  EXPECT_NEAR(out.s[2 * parked], sim.supervisor().park_lengths()(0), 0.5e-3);
+  EXPECT_EQ(out.at(11501), MotionState::kOff);
+  EXPECT_EQ(out.valve[2 * (n - 1)], 0.0);
+  EXPECT_EQ(out.summary.report.faults, 0u);
+}
+
+TEST(Supervisor, ReferenceIsClampedToTheLimitsCountedAndNeverPassedOn) {
+  const Simulator sim = make();
+  const SupervisorParams& p = sim.supervisor().params();
+  const double dt = sim.controller().dt_s();
+  const int n = 4000;
+  // 2 Hz, ±80 mm on actuator 1: beyond the soft limits and the velocity limit.
+  Ref r = sine_ref(n, dt, 0.08, 0.005, 2.0);
+  const Trace out = run(sim, r, Scenario{});
+  ASSERT_EQ(out.status, Status::kOk);
+  double vmax = 0, smax = 0, smin = 1;
+  for (int k = 1; k < n; ++k) {
+    smax = std::max(smax, out.s_ref[2 * k]);
+    smin = std::min(smin, out.s_ref[2 * k]);
+    vmax = std::max(vmax, std::abs(out.s_ref[2 * k] - out.s_ref[2 * k - 2]) / dt);
+  }
+  EXPECT_LE(smax, p.soft_max_m(0) + 1e-12);
+  EXPECT_GE(smin, p.soft_min_m(0) - 1e-12);
+  EXPECT_LE(vmax, p.velocity_limit_mps(0) + 1e-6);
+  EXPECT_GT(out.summary.report.clamp_position[0] + out.summary.report.clamp_velocity[0], 100u);
+  EXPECT_EQ(out.summary.report.clamp_position[1], 0u);  // the other axis stayed inside
+  EXPECT_EQ(out.summary.report.faults, 0u);             // limiting is not a fault
+}
+
+TEST(Supervisor, NonFiniteReferenceIsRejectedAndParks) {
+  const Simulator sim = make();
+  const int n = 6000;
+  Ref r = sine_ref(n, sim.controller().dt_s(), 0.01, 0.01, 1.0);
+  r.s[2 * 1000] = std::nan("");
+  const Trace out = run(sim, r, Scenario{});
+  EXPECT_EQ(out.summary.report.reference_rejected, 1u);
+  EXPECT_TRUE(out.faults[1000] & kFaultReferenceNonFinite);
+  EXPECT_EQ(out.at(1000), MotionState::kParking);
+  EXPECT_TRUE(std::isfinite(out.s_ref[2 * 1000]));
+  EXPECT_GT(out.first(MotionState::kParked, 1000), 0);
+  EXPECT_LE(max_com_accel(sim, out, 1000, n), 0.3 * 9.81);
+}
+
+TEST(Supervisor, FollowingErrorParksWithinTheAccelerationBound) {
+  SupervisorParams sp;
+  sp.following_error_m = 0.5e-3;  // tighter than a 6 Hz, 15 mm motion is followed; wide enough for a park
+  const Simulator sim = make(sp);
+  const double dt = sim.controller().dt_s();
+  const int n = 8000;
+  const Ref r = sine_ref(n, dt, 0.015, 0.005, 6.0);
+  const Trace out = run(sim, r, Scenario{});
+  const int trip = out.first(MotionState::kParking);
+  ASSERT_GT(trip, 0);
+  EXPECT_TRUE(out.faults[trip] & kFaultFollowingError);
+  const int parked = out.first(MotionState::kParked, trip);
+  ASSERT_GT(parked, 0) << "state at end " << to_string(out.at(n - 1));
+  EXPECT_LT((parked - trip) * dt, 3.0);
+  // The platform cannot stop accelerating at the instant of the trip (it was moving at 6 Hz, ±15 mm, ≈ 21 m/s²
+  // at the actuator); the bound applies to the park itself, after the servo's transition of 50 ms.
+  const int settle = trip + static_cast<int>(0.05 / dt);
+  const double a = max_com_accel(sim, out, settle, parked);
+  std::printf("park after following error: %.3f s, max |a(O_k)| %.3f m/s^2 from 50 ms after the trip\n",
+              (parked - trip) * dt, a);
+  EXPECT_LE(a, 0.3 * 9.81);
+}
+
+TEST(Supervisor, PressureAboveTheWorkingLimitParks) {
+  SupervisorParams sp;
+  sp.pressure_limit_pa = 110e5;  // below the rod-side rest pressure (≈ 125 bar): trips at once, loop intact
+  const Simulator sim = make(sp);
+  const int n = 6000;
+  const Trace out = run(sim, sine_ref(n, sim.controller().dt_s(), 0.01, 0.0, 1.0), Scenario{});
+  EXPECT_TRUE(out.faults[0] & kFaultPressureHigh);
+  EXPECT_EQ(out.at(0), MotionState::kParking);
+  EXPECT_NE(out.first(MotionState::kParked), -1);
+}
+
+TEST(Supervisor, ImplausiblePressureReadingHolds) {
+  SensorParams sensors;
+  sensors.pressure_offset_pa(0) = 200e5;  // a transducer reading 200 bar high: the force loop cannot be trusted
+  const Simulator sim = make(SupervisorParams{}, sensors);
+  const int n = 2000;
+  const Trace out = run(sim, sine_ref(n, sim.controller().dt_s(), 0.0, 0.0, 1.0), Scenario{});
+  EXPECT_TRUE(out.faults[0] & kFaultPressureRange);
+  EXPECT_EQ(out.at(0), MotionState::kHold);
+  EXPECT_EQ(out.valve[2 * 1], 0.0);
+}
+
+TEST(Supervisor, SupplyLossNullsTheValvesWithinOneSample) {
+  const Simulator sim = make();
+  const int n = 4000;
+  Scenario sc;
+  sc.supply_lost_at = 1000;
+  const Trace out = run(sim, sine_ref(n, sim.controller().dt_s(), 0.02, 0.01, 1.0), sc);
+  const int hold = out.first(MotionState::kHold);
+  ASSERT_GE(hold, 1000);
+  EXPECT_LE(hold, 1001);  // detected at the next measurement
+  EXPECT_TRUE(out.faults[hold] & kFaultSupplyLost);
+  for (int k = hold + 1; k < n; ++k) ASSERT_EQ(out.valve[2 * k], 0.0) << k;  // null from the next sample on
+  // on trapped oil the platform moves little: within 20 mm over the remaining 1.5 s
+  EXPECT_LT(std::abs(out.s[2 * (n - 1)] - out.s[2 * hold]), 0.02);
+}
+
+TEST(Supervisor, DisplacementSensorFaultsHold) {
+  const Simulator sim = make();
+  const int n = 3000;
+  const Ref r = sine_ref(n, sim.controller().dt_s(), 0.02, 0.01, 1.0);
+  Scenario jump;
+  jump.sensor_jump_at = 800;
+  const Trace a = run(sim, r, jump);
+  EXPECT_EQ(a.at(800), MotionState::kHold);
+  EXPECT_TRUE(a.faults[800] & kFaultDisplacementRate);
+  Scenario stuck;
+  stuck.sensor_stuck_at = 800;
+  stuck.stuck_axis = 1;
+  const Trace b = run(sim, r, stuck);
+  const int hold = b.first(MotionState::kHold);
+  ASSERT_GT(hold, 800);
+  EXPECT_TRUE(b.faults[hold] & kFaultDisplacementStuck);
+  EXPECT_LE(hold - 800, sim.supervisor().params().stuck_samples + 400);  // bounded (the valve must be driving)
+}
+
+TEST(Supervisor, OverrunParksAndFaultsStayLatchedUntilResetWhileParked) {
+  const Simulator sim = make();
+  const int n = 12000;
+  Scenario sc;
+  sc.overrun_at = 500;
+  sc.engage_at = 3000;   // refused: faults latched
+  sc.reset_at = 9000;    // accepted once parked
+  const Trace out = run(sim, sine_ref(n, sim.controller().dt_s(), 0.01, 0.0, 0.5), sc);
+  EXPECT_EQ(out.at(500), MotionState::kParking);
+  EXPECT_TRUE(out.faults[500] & kFaultOverrun);
+  const int parked = out.first(MotionState::kParked, 500);
+  ASSERT_GT(parked, 0);
+  ASSERT_LT(parked, 3000);
+  EXPECT_EQ(out.at(3001), MotionState::kParked);  // engage refused with a latched fault
+  EXPECT_NE(out.faults[8999], 0u);
+  EXPECT_EQ(out.faults[9000], 0u);  // reset while parked clears the word
+}
+
+TEST(Supervisor, ValidatesItsParameters) {
+  Supervisor s;
+  SupervisorParams p;
+  p.soft_max_m = Vector2(0.70, 0.55);  // beyond actuator 1's end stop
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_limits_m[0]");
+  p = SupervisorParams{};
+  p.soft_max_m = Vector2(0.55, 0.52);  // inside the workspace
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_limits_m[0]");
+  p = SupervisorParams{};
+  p.following_error_m = 0;
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.following_error_m");
+}
+
+}  // namespace
+}  // namespace loadersim::test
