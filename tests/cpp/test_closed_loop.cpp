@@ -129,7 +129,8 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoup
   const SimulationParams defaults;
   const Simulator sim = make_sim(true);
   const Simulator reference = make_sim(true, 10 * defaults.plant_substeps, MechanismUpdate::kEveryStage);
-  const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.05, 0.03);
+  // 2 Hz, ±40 / ±25 mm: fast, but inside the soft limits, so that the supervisor's governor passes it through
+  const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.04, 0.025);
   std::vector<double> a(2 * n), b(2 * n);
   SimulationLog la, lb;
   la.s = a.data();
@@ -146,8 +147,8 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoup
   const std::vector<double> c = run(reference, r, n);
   double worst = 0;
   for (int k = 0; k < 2 * n; ++k) worst = std::max(worst, std::abs(a[k] - c[k]));
-  std::printf("default scheme vs 10x finer fully coupled run (2 Hz, 50/30 mm): max |ds| = %.3g m\n", worst);
-  EXPECT_LT(worst, 1e-6);  // 1 µm on a 50 mm motion
+  std::printf("default scheme vs 10x finer fully coupled run (2 Hz, 40/25 mm): max |ds| = %.3g m\n", worst);
+  EXPECT_LT(worst, 1e-6);  // 1 µm on a 40 mm motion
 }
 
 TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
