@@ -6,11 +6,14 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <cstdint>
+
 #include <cmath>
 #include <sstream>
 #include <string>
 
 #include "loadersim/kinematics/mechanism.hpp"
+#include "loadersim/sim/simulator.hpp"
 
 namespace py = pybind11;
 using namespace loadersim;
@@ -298,4 +301,226 @@ PYBIND11_MODULE(_core, mod) {
                return st;
              });
            });
+
+  // ---- hydraulics, controller, supervisor, sensors, simulation ----------------------------------------------
+  py::class_<ValveParams>(mod, "ValveParams")
+      .def(py::init<>())
+      .def_readwrite("rated_flow_m3ps", &ValveParams::rated_flow_m3ps)
+      .def_readwrite("rated_drop_pa", &ValveParams::rated_drop_pa)
+      .def_readwrite("bandwidth_hz", &ValveParams::bandwidth_hz)
+      .def_readwrite("damping", &ValveParams::damping)
+      .def_readwrite("lap", &ValveParams::lap)
+      .def_readwrite("null_leakage_m3ps_pa", &ValveParams::null_leakage_m3ps_pa)
+      .def_readwrite("laminar_drop_pa", &ValveParams::laminar_drop_pa);
+  py::class_<CylinderParams>(mod, "CylinderParams")
+      .def(py::init<>())
+      .def_readwrite("bore_m", &CylinderParams::bore_m)
+      .def_readwrite("rod_m", &CylinderParams::rod_m)
+      .def_readwrite("dead_volume_cap_m3", &CylinderParams::dead_volume_cap_m3)
+      .def_readwrite("dead_volume_rod_m3", &CylinderParams::dead_volume_rod_m3)
+      .def_readwrite("internal_leakage_m3ps_pa", &CylinderParams::internal_leakage_m3ps_pa)
+      .def_readwrite("viscous_nspm", &CylinderParams::viscous_nspm)
+      .def_readwrite("coulomb_n", &CylinderParams::coulomb_n)
+      .def_readwrite("static_n", &CylinderParams::static_n)
+      .def_readwrite("stribeck_velocity_mps", &CylinderParams::stribeck_velocity_mps)
+      .def_readwrite("friction_smoothing_mps", &CylinderParams::friction_smoothing_mps)
+      .def_readwrite("end_stop_stiffness_npm", &CylinderParams::end_stop_stiffness_npm)
+      .def_readwrite("end_stop_damping_nspm", &CylinderParams::end_stop_damping_nspm)
+      .def_readwrite("cushion_length_m", &CylinderParams::cushion_length_m)
+      .def_readwrite("cushion_damping_nspm", &CylinderParams::cushion_damping_nspm);
+  py::class_<SupplyParams>(mod, "SupplyParams")
+      .def(py::init<>())
+      .def_readwrite("supply_pressure_pa", &SupplyParams::supply_pressure_pa)
+      .def_readwrite("tank_pressure_pa", &SupplyParams::tank_pressure_pa)
+      .def_readwrite("relief_pressure_pa", &SupplyParams::relief_pressure_pa)
+      .def_readwrite("relief_gain_m3ps_pa", &SupplyParams::relief_gain_m3ps_pa)
+      .def_readwrite("vapour_pressure_pa", &SupplyParams::vapour_pressure_pa)
+      .def_readwrite("bulk_modulus_pa", &SupplyParams::bulk_modulus_pa);
+  py::class_<HydraulicParams>(mod, "HydraulicParams")
+      .def(py::init<>())
+      .def_readwrite("valve", &HydraulicParams::valve)
+      .def_readwrite("cylinder", &HydraulicParams::cylinder)
+      .def_readwrite("supply", &HydraulicParams::supply);
+  py::class_<PidGains>(mod, "PidGains")
+      .def(py::init<>())
+      .def_readwrite("kp", &PidGains::kp)
+      .def_readwrite("ki", &PidGains::ki)
+      .def_readwrite("kd", &PidGains::kd)
+      .def_readwrite("tau_s", &PidGains::tau_s)
+      .def_readwrite("kt", &PidGains::kt);
+  py::class_<AxisGains>(mod, "AxisGains")
+      .def(py::init<>())
+      .def_readwrite("position", &AxisGains::position)
+      .def_readwrite("force_gain_per_n", &AxisGains::force_gain_per_n)
+      .def_readwrite("flow_ff_gain", &AxisGains::flow_ff_gain)
+      .def_readwrite("id_ff_gain", &AxisGains::id_ff_gain);
+  py::class_<ControllerParams>(mod, "ControllerParams")
+      .def(py::init<>())
+      .def_static("defaults", &ControllerParams::defaults)
+      .def_readwrite("rate_hz", &ControllerParams::rate_hz)
+      .def_readwrite("axis", &ControllerParams::axis)
+      .def_readwrite("feedforward", &ControllerParams::feedforward)
+      .def_readwrite("flow_feedforward", &ControllerParams::flow_feedforward)
+      .def_readwrite("id_feedforward", &ControllerParams::id_feedforward)
+      .def_readwrite("force_limit_fraction", &ControllerParams::force_limit_fraction)
+      .def_readwrite("min_valve_drop_pa", &ControllerParams::min_valve_drop_pa);
+  py::class_<SensorParams>(mod, "SensorParams")
+      .def(py::init<>())
+      .def_readwrite("displacement_resolution_m", &SensorParams::displacement_resolution_m)
+      .def_readwrite("displacement_noise_m", &SensorParams::displacement_noise_m)
+      .def_readwrite("displacement_offset_m", &SensorParams::displacement_offset_m)
+      .def_readwrite("pressure_resolution_pa", &SensorParams::pressure_resolution_pa)
+      .def_readwrite("pressure_noise_pa", &SensorParams::pressure_noise_pa)
+      .def_readwrite("pressure_offset_pa", &SensorParams::pressure_offset_pa);
+  py::class_<SimulationParams>(mod, "SimulationParams")
+      .def(py::init<>())
+      .def_readwrite("plant_substeps", &SimulationParams::plant_substeps)
+      .def_readwrite("seed", &SimulationParams::seed)
+      .def_property(
+          "mechanism_update",
+          [](const SimulationParams& p) {
+            return std::string(p.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step");
+          },
+          [](SimulationParams& p, const std::string& v) {
+            if (v == "every_stage") p.mechanism_update = MechanismUpdate::kEveryStage;
+            else if (v == "every_step") p.mechanism_update = MechanismUpdate::kEveryStep;
+            else throw py::value_error("simulation.mechanism_update: must be 'every_step' or 'every_stage', got '" + v + "'");
+          });
+  py::class_<SupervisorParams>(mod, "SupervisorParams")
+      .def(py::init<>())
+      .def_readwrite("soft_min_m", &SupervisorParams::soft_min_m)
+      .def_readwrite("soft_max_m", &SupervisorParams::soft_max_m)
+      .def_readwrite("velocity_limit_mps", &SupervisorParams::velocity_limit_mps)
+      .def_readwrite("accel_limit_mps2", &SupervisorParams::accel_limit_mps2)
+      .def_readwrite("park_accel_at_com_g", &SupervisorParams::park_accel_at_com_g)
+      .def_readwrite("park_velocity_mps", &SupervisorParams::park_velocity_mps)
+      .def_readwrite("park_jerk_mps3", &SupervisorParams::park_jerk_mps3)
+      .def_readwrite("engage_pressure_time_s", &SupervisorParams::engage_pressure_time_s)
+      .def_readwrite("engage_speed_mps", &SupervisorParams::engage_speed_mps)
+      .def_readwrite("following_error_m", &SupervisorParams::following_error_m)
+      .def_readwrite("pressure_limit_pa", &SupervisorParams::pressure_limit_pa)
+      .def_readwrite("pressure_max_pa", &SupervisorParams::pressure_max_pa)
+      .def_readwrite("pressure_min_pa", &SupervisorParams::pressure_min_pa)
+      .def_readwrite("supply_min_pa", &SupervisorParams::supply_min_pa)
+      .def_readwrite("displacement_margin_m", &SupervisorParams::displacement_margin_m)
+      .def_readwrite("displacement_rate_max_mps", &SupervisorParams::displacement_rate_max_mps)
+      .def_readwrite("stuck_samples", &SupervisorParams::stuck_samples)
+      .def_readwrite("stuck_valve_min", &SupervisorParams::stuck_valve_min)
+      .def_readwrite("overrun_budget_s", &SupervisorParams::overrun_budget_s);
+
+  py::class_<Simulator>(mod, "SimulatorCore", "Plant, controller, supervisor and sensors, validated together.")
+      .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp, const ControllerParams& cp,
+                       const SensorParams& sp, const SimulationParams& simp, const SupervisorParams& supp) {
+        Mechanism mech;
+        if (ConfigError e = mech.configure(mp)) throw py::value_error(e.what());
+        Plant plant;
+        if (ConfigError e = plant.configure(mech, hp)) throw py::value_error(e.what());
+        Controller ctl;
+        if (ConfigError e = ctl.configure(plant, cp)) throw py::value_error(e.what());
+        Simulator sim;
+        if (ConfigError e = sim.configure(ctl, sp, simp, supp)) throw py::value_error(e.what());
+        return sim;
+      }))
+      .def_property_readonly("dt_s", [](const Simulator& s) { return s.controller().dt_s(); })
+      .def_property_readonly("park_lengths", [](const Simulator& s) { return s.supervisor().park_lengths(); })
+      .def("run",
+           [](const Simulator& sim, const Array& s_ref, const Array& sd, const Array& sdd, const std::string& start) {
+             const py::ssize_t n = count(s_ref);
+             const double* r = rows(s_ref, n, 2, "s_ref");
+             const double* rd = rows(sd, n, 2, "s_ref_dot");
+             const double* rdd = rows(sdd, n, 2, "s_ref_ddot");
+             Scenario sc;
+             if (start == "parked") {
+               sc.start = MotionState::kParked;
+               sc.engage_at = 0;
+             } else if (start != "engaged") {
+               throw py::value_error("start must be 'engaged' or 'parked', got '" + start + "'");
+             }
+             Array s({n, py::ssize_t(2)}), sdot({n, py::ssize_t(2)}), sm({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}),
+                 fd({n, py::ssize_t(2)}), valve({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n),
+                 roll(n), pitch(n), applied({n, py::ssize_t(2)});
+             py::array_t<std::uint8_t> state(n);
+             py::array_t<std::uint32_t> faults(n);
+             SimulationLog log;
+             log.s = s.mutable_data();
+             log.s_dot = sdot.mutable_data();
+             log.s_measured = sm.mutable_data();
+             log.force = force.mutable_data();
+             log.force_demand = fd.mutable_data();
+             log.valve = valve.mutable_data();
+             log.pressure = pressure.mutable_data();
+             log.supply_power = power.mutable_data();
+             log.roll = roll.mutable_data();
+             log.pitch = pitch.mutable_data();
+             log.s_ref_applied = applied.mutable_data();
+             log.state = state.mutable_data();
+             log.faults = faults.mutable_data();
+             int failed = -1;
+             SimulationSummary summary;
+             Status st;
+             {
+               py::gil_scoped_release release;
+               st = simulate(sim, static_cast<int>(n), r, rd, rdd, log, &failed, sc, &summary);
+             }
+             py::dict out;
+             out["s"] = s;
+             out["s_dot"] = sdot;
+             out["s_measured"] = sm;
+             out["force"] = force;
+             out["force_demand"] = fd;
+             out["valve"] = valve;
+             out["pressure"] = pressure;
+             out["supply_power"] = power;
+             out["roll"] = roll;
+             out["pitch"] = pitch;
+             out["s_ref_applied"] = applied;
+             out["state"] = state;
+             out["faults"] = faults;
+             out["status"] = std::string(to_string(st));
+             out["failed_at"] = failed;
+             const SupervisorReport& rep = summary.report;
+             py::dict events;
+             events["clamp_position"] = py::make_tuple(rep.clamp_position[0], rep.clamp_position[1]);
+             events["clamp_velocity"] = py::make_tuple(rep.clamp_velocity[0], rep.clamp_velocity[1]);
+             events["clamp_acceleration"] = py::make_tuple(rep.clamp_acceleration[0], rep.clamp_acceleration[1]);
+             events["reference_rejected"] = rep.reference_rejected;
+             events["final_state"] = std::string(to_string(rep.state));
+             events["faults"] = rep.faults;
+             out["events"] = events;
+             return out;
+           })
+      .def("run_open_loop", [](const Simulator& sim, const Array& valve, const Vector2& s0) {
+        const py::ssize_t n = count(valve);
+        const double* u = valve.data();
+        const Plant& plant = sim.controller().plant();
+        PlantState x;
+        if (plant.rest_state(s0, x) != Status::kOk) throw py::value_error("s0: the pose cannot be held at rest");
+        Array s({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n);
+        double *ps = s.mutable_data(), *pf = force.mutable_data(), *pp = pressure.mutable_data(), *pw = power.mutable_data();
+        Status st = Status::kOk;
+        py::ssize_t failed = -1;
+        {
+          py::gil_scoped_release release;
+          PlantData data;
+          PlantInputs in;
+          for (py::ssize_t k = 0; k < n; ++k) {
+            in.valve = Vector2(u[2 * k], u[2 * k + 1]);
+            st = step(plant, data, x, in, sim.controller().dt_s(), sim.params().plant_substeps, sim.params().mechanism_update);
+            if (st != Status::kOk) {
+              failed = k;
+              break;
+            }
+            for (int i = 0; i < 2; ++i) ps[2 * k + i] = x(state::kS + i), pf[2 * k + i] = data.force_hydraulic(i);
+            for (int j = 0; j < 4; ++j) pp[4 * k + j] = x(state::kP + j);
+            pw[k] = data.supply_power_w;
+          }
+        }
+        if (failed >= 0) throw py::value_error("sample " + std::to_string(failed) + ": " + to_string(st));
+        py::dict out;
+        out["s"] = s;
+        out["force"] = force;
+        out["pressure"] = pressure;
+        out["supply_power"] = power;
+        return out;
+      });
 }

@@ -7,5 +7,16 @@ the C++ API (``cpp/kinematics``). Start with :class:`Mechanism`.
 from ._core import MechanismParams, __version__
 from .config import ConfigFileError
 from .mechanism import Mechanism, Pose
+from .settings import Config
+from .simulator import SimulationResult, Simulator
 
-__all__ = ["ConfigFileError", "Mechanism", "MechanismParams", "Pose", "__version__"]
+__all__ = [
+    "Config",
+    "ConfigFileError",
+    "Mechanism",
+    "MechanismParams",
+    "Pose",
+    "SimulationResult",
+    "Simulator",
+    "__version__",
+]

@@ -23,7 +23,7 @@ from pathlib import Path
 
 from . import _core
 
-__all__ = ["ConfigFileError", "mechanism_params_from_dict", "mechanism_params_from_toml"]
+__all__ = ["ConfigFileError", "mechanism_params_from_dict", "mechanism_params_from_toml", "mechanism_params_to_dict"]
 
 _POINTS = ("A1", "B1", "A2", "A3", "B2", "B3", "C4", "A4")
 _ROCKERS = ("rocker2", "rocker3")
@@ -133,6 +133,47 @@ def mechanism_params_from_dict(mech: dict, prefix: str = "mechanism") -> _core.M
             lo[i], hi[i] = _vector(act[k], 2, f"{prefix}.actuators.{k}")
     p.end_stop_min_m, p.end_stop_max_m = lo, hi
     return p
+
+
+def mechanism_params_to_dict(p: _core.MechanismParams) -> dict:
+    """The ``[mechanism]`` table for MechanismParams, every key written (inverse of mechanism_params_from_dict)."""
+
+    def vec(v):
+        return [float(x) for x in v]
+
+    def mat(m):
+        return [[float(x) for x in row] for row in m]
+
+    out = {
+        "gravity_mps2": p.gravity_mps2,
+        "points": {k: vec(getattr(p, k)) for k in _POINTS},
+        "platform": {
+            "mass_kg": p.platform_mass_kg,
+            "com_m": vec(p.platform_com_m),
+            "inertia_kgm2": mat(p.platform_inertia_kgm2),
+        },
+        "workspace": {
+            "roll_max_deg": math.degrees(p.workspace_roll_max_rad),
+            "pitch_max_deg": math.degrees(p.workspace_pitch_max_rad),
+        },
+        "actuators": {
+            "s1_end_stops_m": [p.end_stop_min_m[0], p.end_stop_max_m[0]],
+            "s4_end_stops_m": [p.end_stop_min_m[1], p.end_stop_max_m[1]],
+        },
+    }
+    for name in _ROCKERS:
+        b = getattr(p, name)
+        if b.mass_kg > 0:
+            out[name] = {"mass_kg": b.mass_kg, "com_m": vec(b.com_m), "inertia_kgm2": mat(b.inertia_kgm2)}
+    for name in _ROD_BODIES:
+        b = getattr(p, name)
+        if b.mass_kg > 0:
+            out[name] = {
+                "mass_kg": b.mass_kg,
+                "com_offset_m": b.com_offset_m,
+                "transverse_inertia_kgm2": b.transverse_inertia_kgm2,
+            }
+    return out
 
 
 # ---- where a field is written -------------------------------------------------------------------------

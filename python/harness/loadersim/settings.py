@@ -1,0 +1,289 @@
+"""The whole configuration: mechanism, hydraulics, sensors, controller, supervisor, simulation.
+
+``Config.default()`` is the embedded default (configs/default.toml holds the same values); ``Config.from_toml``
+reads a file, where absent keys keep their defaults and every error names the file, line and field;
+``cfg.to_toml(path)`` writes a complete file that reads back to the same configuration.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from os import PathLike
+from pathlib import Path
+
+import numpy as np
+
+from . import _core
+from .config import ConfigFileError, mechanism_params_from_dict, read_toml
+
+__all__ = ["Config"]
+
+_ACT = ("actuator1", "actuator4")
+
+# (TOML key, attribute, kind) per table. Kinds: f float, i int, b bool, s str, v2 / v4 vectors.
+_VALVE = [
+    (k, k, "f")
+    for k in (
+        "rated_flow_m3ps",
+        "rated_drop_pa",
+        "bandwidth_hz",
+        "damping",
+        "lap",
+        "null_leakage_m3ps_pa",
+        "laminar_drop_pa",
+    )
+]
+_CYLINDER = [
+    (k, k, "f")
+    for k in (
+        "bore_m",
+        "rod_m",
+        "dead_volume_cap_m3",
+        "dead_volume_rod_m3",
+        "internal_leakage_m3ps_pa",
+        "viscous_nspm",
+        "coulomb_n",
+        "static_n",
+        "stribeck_velocity_mps",
+        "friction_smoothing_mps",
+        "end_stop_stiffness_npm",
+        "end_stop_damping_nspm",
+        "cushion_length_m",
+        "cushion_damping_nspm",
+    )
+]
+_SUPPLY = [
+    (k, k, "f")
+    for k in (
+        "supply_pressure_pa",
+        "tank_pressure_pa",
+        "relief_pressure_pa",
+        "relief_gain_m3ps_pa",
+        "vapour_pressure_pa",
+        "bulk_modulus_pa",
+    )
+]
+_CONTROLLER = [
+    ("rate_hz", "rate_hz", "f"),
+    ("feedforward", "feedforward", "b"),
+    ("flow_feedforward", "flow_feedforward", "b"),
+    ("id_feedforward", "id_feedforward", "b"),
+    ("force_limit_fraction", "force_limit_fraction", "f"),
+    ("min_valve_drop_pa", "min_valve_drop_pa", "f"),
+]
+_PID = [(k, k, "f") for k in ("kp", "ki", "kd", "tau_s", "kt")]
+_AXIS = [(k, k, "f") for k in ("force_gain_per_n", "flow_ff_gain", "id_ff_gain")]
+_SENSORS = [
+    ("displacement_resolution_m", "displacement_resolution_m", "f"),
+    ("displacement_noise_m", "displacement_noise_m", "f"),
+    ("displacement_offset_m", "displacement_offset_m", "v2"),
+    ("pressure_resolution_pa", "pressure_resolution_pa", "f"),
+    ("pressure_noise_pa", "pressure_noise_pa", "f"),
+    ("pressure_offset_pa", "pressure_offset_pa", "v4"),
+]
+_SIMULATION = [
+    ("plant_substeps", "plant_substeps", "i"),
+    ("seed", "seed", "i"),
+    ("mechanism_update", "mechanism_update", "s"),
+]
+_SUPERVISOR = [
+    ("soft_min_m", "soft_min_m", "v2"),
+    ("soft_max_m", "soft_max_m", "v2"),
+    ("velocity_limit_mps", "velocity_limit_mps", "v2"),
+    ("accel_limit_mps2", "accel_limit_mps2", "v2"),
+] + [
+    (k, k, "i" if k == "stuck_samples" else "f")
+    for k in (
+        "park_accel_at_com_g",
+        "park_velocity_mps",
+        "park_jerk_mps3",
+        "engage_pressure_time_s",
+        "engage_speed_mps",
+        "following_error_m",
+        "pressure_limit_pa",
+        "pressure_max_pa",
+        "pressure_min_pa",
+        "supply_min_pa",
+        "displacement_margin_m",
+        "displacement_rate_max_mps",
+        "stuck_samples",
+        "stuck_valve_min",
+        "overrun_budget_s",
+    )
+]
+
+
+def _convert(value, kind: str, fieldname: str):
+    if kind == "b":
+        if not isinstance(value, bool):
+            raise ConfigFileError(f"{fieldname}: expected true or false, got {value!r}")
+        return value
+    if kind == "s":
+        if not isinstance(value, str):
+            raise ConfigFileError(f"{fieldname}: expected a string, got {value!r}")
+        return value
+    if kind == "i":
+        if isinstance(value, bool) or not isinstance(value, int):
+            raise ConfigFileError(f"{fieldname}: expected an integer, got {value!r}")
+        return value
+    if kind in ("v2", "v4"):
+        n = int(kind[1])
+        if not isinstance(value, list) or len(value) != n:
+            raise ConfigFileError(f"{fieldname}: expected a list of {n} numbers, got {value!r}")
+        return [_convert(v, "f", f"{fieldname}[{i}]") for i, v in enumerate(value)]
+    if isinstance(value, bool) or not isinstance(value, (int, float)) or not np.isfinite(value):
+        raise ConfigFileError(f"{fieldname}: expected a finite number, got {value!r}")
+    return float(value)
+
+
+def _apply(obj, table: dict, spec, prefix: str, subtables: tuple[str, ...] = ()):
+    known = {k for k, _, _ in spec} | set(subtables)
+    for key in table:
+        if key not in known:
+            raise ConfigFileError(f"{prefix}.{key}: unknown key (known: {', '.join(sorted(known))})")
+    for key, attr, kind in spec:
+        if key in table:
+            try:
+                setattr(obj, attr, _convert(table[key], kind, f"{prefix}.{key}"))
+            except ValueError as e:  # a setter that refuses the value (e.g. mechanism_update)
+                raise ConfigFileError(str(e)) from None
+
+
+def _dump(obj, spec) -> dict:
+    out = {}
+    for key, attr, kind in spec:
+        v = getattr(obj, attr)
+        out[key] = [float(x) for x in np.asarray(v).ravel()] if kind in ("v2", "v4") else v
+    return out
+
+
+def _sub(parent: dict, key: str, prefix: str) -> dict:
+    t = parent.get(key, {})
+    if not isinstance(t, dict):
+        raise ConfigFileError(f"{prefix}.{key}: expected a table")
+    return t
+
+
+@dataclass
+class Config:
+    """All parameters of a loadersim run, validated together when a Simulator is built."""
+
+    mechanism: _core.MechanismParams = field(default_factory=_core.MechanismParams.defaults)
+    hydraulics: _core.HydraulicParams = field(default_factory=_core.HydraulicParams)
+    sensors: _core.SensorParams = field(default_factory=_core.SensorParams)
+    controller: _core.ControllerParams = field(default_factory=_core.ControllerParams.defaults)
+    supervisor: _core.SupervisorParams = field(default_factory=_core.SupervisorParams)
+    simulation: _core.SimulationParams = field(default_factory=_core.SimulationParams)
+    source: str = "embedded default"
+
+    @classmethod
+    def default(cls) -> Config:
+        return cls()
+
+    @classmethod
+    def from_dict(cls, doc: dict, source: str = "dict") -> Config:
+        """Build from a parsed document; form errors raise ConfigFileError naming the field."""
+        cfg = cls(source=source)
+        known = {"mechanism", "hydraulics", "sensors", "controller", "supervisor", "simulation"}
+        for key in doc:
+            if key not in known:
+                raise ConfigFileError(f"{key}: unknown section (known: {', '.join(sorted(known))})")
+        if "mechanism" in doc:
+            cfg.mechanism = mechanism_params_from_dict(doc["mechanism"])
+        cfg._read(doc)
+        return cfg
+
+    @classmethod
+    def from_toml(cls, path: str | PathLike) -> Config:
+        doc, locate = read_toml(path)
+        try:
+            cfg = cls.from_dict(doc, source=str(path))
+        except ConfigFileError as e:
+            fieldname = str(e).split(":", 1)[0]
+            raise ConfigFileError(f"{locate(fieldname, note_default=False)}: {e}") from None
+        cfg._locate = locate
+        return cfg
+
+    def _read(self, doc: dict) -> None:
+        h = _sub(doc, "hydraulics", "")
+        _apply(
+            self.hydraulics,
+            {k: v for k, v in h.items() if k not in ("supply", *_ACT)},
+            [],
+            "hydraulics",
+            ("supply", *_ACT),
+        )
+        supply = self.hydraulics.supply
+        _apply(supply, _sub(h, "supply", "hydraulics"), _SUPPLY, "hydraulics.supply")
+        self.hydraulics.supply = supply
+        valves, cylinders = list(self.hydraulics.valve), list(self.hydraulics.cylinder)
+        for i, act in enumerate(_ACT):
+            a = _sub(h, act, "hydraulics")
+            for key in a:
+                if key not in ("valve", "cylinder"):
+                    raise ConfigFileError(f"hydraulics.{act}.{key}: unknown key (known: cylinder, valve)")
+            _apply(valves[i], _sub(a, "valve", f"hydraulics.{act}"), _VALVE, f"hydraulics.{act}.valve")
+            _apply(cylinders[i], _sub(a, "cylinder", f"hydraulics.{act}"), _CYLINDER, f"hydraulics.{act}.cylinder")
+        self.hydraulics.valve, self.hydraulics.cylinder = valves, cylinders
+
+        c = _sub(doc, "controller", "")
+        _apply(self.controller, c, _CONTROLLER, "controller", _ACT)
+        axes = list(self.controller.axis)
+        for i, act in enumerate(_ACT):
+            t = _sub(c, act, "controller")
+            pid = axes[i].position
+            _apply(
+                pid, {k: v for k, v in t.items() if k in dict((k, 0) for k, _, _ in _PID)}, _PID, f"controller.{act}"
+            )
+            _apply(
+                axes[i],
+                {k: v for k, v in t.items() if k not in dict((k, 0) for k, _, _ in _PID)},
+                _AXIS,
+                f"controller.{act}",
+            )
+            axes[i].position = pid
+        self.controller.axis = axes
+        _apply(self.sensors, _sub(doc, "sensors", ""), _SENSORS, "sensors")
+        _apply(self.supervisor, _sub(doc, "supervisor", ""), _SUPERVISOR, "supervisor")
+        _apply(self.simulation, _sub(doc, "simulation", ""), _SIMULATION, "simulation")
+
+    def to_dict(self) -> dict:
+        """The configuration as a TOML-ready dict (every key written, units in the names)."""
+        from .config import mechanism_params_to_dict
+
+        h = {"supply": _dump(self.hydraulics.supply, _SUPPLY)}
+        for i, act in enumerate(_ACT):
+            h[act] = {
+                "valve": _dump(self.hydraulics.valve[i], _VALVE),
+                "cylinder": _dump(self.hydraulics.cylinder[i], _CYLINDER),
+            }
+        c = _dump(self.controller, _CONTROLLER)
+        for i, act in enumerate(_ACT):
+            c[act] = {**_dump(self.controller.axis[i].position, _PID), **_dump(self.controller.axis[i], _AXIS)}
+        return {
+            "mechanism": mechanism_params_to_dict(self.mechanism),
+            "hydraulics": h,
+            "sensors": _dump(self.sensors, _SENSORS),
+            "controller": c,
+            "supervisor": _dump(self.supervisor, _SUPERVISOR),
+            "simulation": _dump(self.simulation, _SIMULATION),
+        }
+
+    def to_toml(self, path: str | PathLike) -> Path:
+        import tomli_w
+
+        path = Path(path)
+        path.write_text("# loadersim configuration, written by Config.to_toml\n" + tomli_w.dumps(self.to_dict()))
+        return path
+
+    def copy(self) -> Config:
+        """An independent copy (the parameter objects are C++ values: copied through the dict form)."""
+        other = Config.from_dict(self.to_dict(), source=self.source)
+        if hasattr(self, "_locate"):
+            other._locate = self._locate
+        return other
+
+    def locate(self, fieldname: str) -> str:
+        """Where a field is written (file:line), for error messages; the source name when unknown."""
+        loc = getattr(self, "_locate", None)
+        return loc(fieldname) if loc else self.source

@@ -1,0 +1,127 @@
+"""Closed-loop simulation: the C++ plant, servo controller and supervisor at fixed step (cpp/sim).
+
+The loop runs in C++ with the GIL released; numpy arrays come back, one row per controller sample.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from .config import ConfigFileError
+from .settings import Config
+
+__all__ = ["SimulationResult", "Simulator"]
+
+STATES = ("OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD")
+
+
+@dataclass
+class SimulationResult:
+    t: np.ndarray  # (N,) s
+    s: np.ndarray  # (N, 2) actual lengths, m
+    s_measured: np.ndarray  # (N, 2) m
+    s_ref: np.ndarray  # (N, 2) the reference as given, m
+    s_ref_applied: np.ndarray  # (N, 2) after the supervisor's limits, m
+    force: np.ndarray  # (N, 2) A1·p1 − A2·p2, N
+    force_demand: np.ndarray  # (N, 2) N
+    valve: np.ndarray  # (N, 2) commands applied, −1..1
+    pressure: np.ndarray  # (N, 4) p1 cap, p1 rod, p4 cap, p4 rod, Pa
+    supply_power: np.ndarray  # (N,) W
+    roll: np.ndarray  # (N,) rad, forward problem of the actual s
+    pitch: np.ndarray  # (N,) rad
+    state: np.ndarray  # (N,) motion state codes (see STATES)
+    faults: np.ndarray  # (N,) latched fault word
+    status: str = "ok"
+    events: dict = field(default_factory=dict)  # limiting counters, final state, fault word
+
+    def state_names(self) -> list[str]:
+        return [STATES[k] for k in self.state]
+
+
+def _derivative(x: np.ndarray, dt: float) -> np.ndarray:
+    return np.gradient(x, dt, axis=0, edge_order=2)
+
+
+class Simulator:
+    """``Simulator(cfg)`` validates the whole configuration (errors name the field) and runs it."""
+
+    def __init__(self, cfg: Config | None = None):
+        self.cfg = cfg.copy() if cfg is not None else Config.default()
+        c = self.cfg
+        try:
+            self._core = _core.SimulatorCore(
+                c.mechanism, c.hydraulics, c.controller, c.sensors, c.simulation, c.supervisor
+            )
+        except ValueError as e:
+            fieldname = str(e).split(":", 1)[0]
+            raise ConfigFileError(f"{c.locate(fieldname)}: {e}") from None
+
+    @property
+    def dt_s(self) -> float:
+        return self._core.dt_s
+
+    def _check_time(self, t) -> np.ndarray:
+        t = np.asarray(t, dtype=float)
+        if t.ndim != 1 or t.size < 2:
+            raise ValueError(f"t must be a 1-D array of at least 2 samples, got shape {t.shape}")
+        if not np.all(np.isfinite(t)):
+            raise ValueError(f"t: sample {int(np.argmin(np.isfinite(t)))} is not finite")
+        steps = np.diff(t)
+        bad = np.flatnonzero(np.abs(steps - self.dt_s) > 1e-9 * max(1.0, abs(t[-1])) + 1e-12)
+        if bad.size:
+            k = int(bad[0])
+            raise ValueError(
+                f"t must be uniform at the controller rate (dt = {self.dt_s:g} s): t[{k + 1}] − t[{k}] = {steps[k]:g} s"
+            )
+        return t
+
+    def run(self, t, s_ref, s_ref_dot=None, s_ref_ddot=None, start: str = "engaged") -> SimulationResult:
+        """Closed loop on the reference lengths s_ref (N, 2); derivatives by 2nd-order differences unless given.
+
+        start="engaged": at rest at s_ref[0] with consistent pressures; "parked": at park, then the engage
+        sequence (pressure up, ramp to the reference).
+        """
+        t = self._check_time(t)
+        r = np.ascontiguousarray(np.asarray(s_ref, dtype=float))
+        if r.shape != (t.size, 2):
+            raise ValueError(f"s_ref must have shape ({t.size}, 2) like t, got {r.shape}")
+        rd = _derivative(r, self.dt_s) if s_ref_dot is None else np.asarray(s_ref_dot, dtype=float)
+        rdd = _derivative(rd, self.dt_s) if s_ref_ddot is None else np.asarray(s_ref_ddot, dtype=float)
+        out = self._core.run(r, np.ascontiguousarray(rd), np.ascontiguousarray(rdd), start)
+        return SimulationResult(
+            t=t,
+            s_ref=r,
+            **{
+                k: out[k]
+                for k in (
+                    "s",
+                    "s_measured",
+                    "s_ref_applied",
+                    "force",
+                    "force_demand",
+                    "valve",
+                    "pressure",
+                    "supply_power",
+                    "roll",
+                    "pitch",
+                    "state",
+                    "faults",
+                    "status",
+                    "events",
+                )
+            },
+        )
+
+    def run_open_loop(self, t, valve, s0=None) -> dict:
+        """The plant alone under valve commands (N, 2), starting at rest at s0 (default: the park lengths)."""
+        t = self._check_time(t)
+        u = np.ascontiguousarray(np.asarray(valve, dtype=float))
+        if u.shape != (t.size, 2):
+            raise ValueError(f"valve must have shape ({t.size}, 2) like t, got {u.shape}")
+        s0 = np.asarray(self._core.park_lengths if s0 is None else s0, dtype=float)
+        out = self._core.run_open_loop(u, s0)
+        out["t"] = t
+        return out
