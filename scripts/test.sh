@@ -3,7 +3,7 @@
 # GoogleTest under ctest, then pytest. Exits non-zero if anything fails.
 set -euo pipefail
 LOADERSIM_EXTRAS="[test]"
-LOADERSIM_DEBS="libgtest-dev libbenchmark-dev"
+LOADERSIM_DEBS="libgtest-dev libbenchmark-dev libtomlplusplus-dev"
 source "$(dirname "${BASH_SOURCE[0]}")/bootstrap.sh"
 
 BUILD="$ROOT/build/cpp"

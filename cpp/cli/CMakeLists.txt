@@ -1,0 +1,13 @@
+# The controller binary. It reads TOML with toml++ (Debian: libtomlplusplus-dev); without it the binary is
+# skipped with a message (the libraries and the Python package do not need it).
+find_package(tomlplusplus CONFIG QUIET)
+if(NOT tomlplusplus_FOUND)
+  message(STATUS "loadersim: toml++ not found (libtomlplusplus-dev): loadersim-controller is not built")
+  return()
+endif()
+add_executable(loadersim-controller main.cpp config_file.cpp)
+target_link_libraries(loadersim-controller PRIVATE loadersim::sim tomlplusplus::tomlplusplus loadersim_warnings)
+target_compile_definitions(loadersim-controller PRIVATE LOADERSIM_VERSION="${PROJECT_VERSION}")
+if(NOT SKBUILD)
+  install(TARGETS loadersim-controller RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()

@@ -1,0 +1,114 @@
+"""loadersim-controller: a good run, and each bad input ending with exit code 2 and one line naming file,
+line and column. The binary is built by scripts/test.sh (needs libtomlplusplus-dev) before pytest runs."""
+
+import os
+import subprocess
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+import loadersim
+
+BUILD = Path(os.environ.get("LOADERSIM_CPP_BUILD", Path(__file__).resolve().parents[2] / "build" / "cpp"))
+EXE = BUILD / "cpp" / "cli" / "loadersim-controller"
+
+
+@pytest.fixture(scope="module")
+def exe():
+    if not EXE.exists():
+        pytest.skip(f"{EXE} not built (scripts/test.sh builds it before running pytest)")
+    return EXE
+
+
+def write_reference(path: Path, header: str, rows) -> Path:
+    path.write_text(header + "\n" + "".join(",".join(str(v) for v in r) + "\n" for r in rows))
+    return path
+
+
+def good_rows(kind: str):
+    t = np.arange(0, 1.0, 0.01)
+    roll, pitch = np.radians(4) * np.sin(2 * np.pi * t), np.radians(3) * np.sin(2 * np.pi * t + 0.5)
+    if kind == "rp":
+        return list(zip(t, roll, pitch, strict=True))
+    s = loadersim.Mechanism.default().inverse(roll, pitch)
+    return list(zip(t, s[:, 0], s[:, 1], strict=True))
+
+
+def run(exe, root, ref: Path, out: Path, config: Path | None = None):
+    cfg = config or root / "configs" / "default.toml"
+    return subprocess.run(
+        [str(exe), "--config", str(cfg), "--reference", str(ref), "--out", str(out)], capture_output=True, text=True
+    )
+
+
+@pytest.mark.parametrize(("kind", "header"), [("s", "t,s1,s4"), ("rp", "t,roll,pitch")])
+def test_good_run_writes_the_log_and_a_summary(exe, root, tmp_path, kind, header):
+    ref = write_reference(tmp_path / "ref.csv", header, good_rows(kind))
+    out = tmp_path / "log.csv"
+    r = run(exe, root, ref, out)
+    assert r.returncode == 0, r.stderr
+    assert "RMS tracking error" in r.stdout and "peak hydraulic power" in r.stdout and "final state ENGAGED" in r.stdout
+    lines = out.read_text().splitlines()
+    assert lines[0].startswith("# loadersim-controller ")
+    assert "fnv1a64" in lines[1]
+    data = np.loadtxt(out, delimiter=",", comments="#", skiprows=5)
+    assert data.shape[1] == 24 and data.shape[0] == 1981  # 0.99 s at 2 kHz, both ends included
+    # tracking error on the logged columns
+    assert np.sqrt(np.mean((data[200:, 5] - data[200:, 1]) ** 2)) < 0.5e-3
+
+
+BAD = [
+    ("bad header", "t,x,y", [(0, 0.5, 0.5)], ":1:1", "header must be"),
+    ("too few columns", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5)], ":3:1", "expected 3 columns"),
+    ("not a number", "t,s1,s4", [(0, 0.5, 0.5), (0.01, "abc", 0.5)], ":3:2", "column 's1' is not a number"),
+    ("not finite", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5, "inf")], ":3:3", "column 's4' is not finite"),
+    (
+        "time not increasing",
+        "t,s1,s4",
+        [(0, 0.5, 0.5), (0.01, 0.5, 0.5), (0.01, 0.5, 0.5)],
+        ":4:1",
+        "time must increase strictly",
+    ),
+    ("outside the workspace", "t,roll,pitch", [(0, 0.0, 0.0), (0.01, 0.2, 0.0)], ":3:2", "outside the workspace"),
+    ("lengths not assemblable", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 3.0, 0.5)], ":3:2", "cannot be assembled"),
+]
+
+
+@pytest.mark.parametrize(("what", "header", "rows", "where", "fragment"), BAD, ids=[b[0] for b in BAD])
+def test_each_bad_reference_ends_with_one_clear_line(exe, root, tmp_path, what, header, rows, where, fragment):
+    ref = write_reference(tmp_path / "ref.csv", header, rows)
+    r = run(exe, root, ref, tmp_path / "log.csv")
+    assert r.returncode == 2
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1, r.stderr
+    assert lines[0].startswith(f"{ref}{where}: ") and fragment in lines[0], lines[0]
+    assert not (tmp_path / "log.csv").exists()  # nothing ran
+
+
+@pytest.mark.parametrize(
+    ("text", "where", "fragment"),
+    [
+        ("[controller]\nrate_hz = 300.0\n", ":2:", "controller.rate_hz: must be at least 1000 Hz"),
+        ("[hydraulics.actuator1.cylinder]\nrod_m = 0.07\n", ":2:", "hydraulics.actuator1.cylinder.rod_m"),
+        ("[mechanism.platform]\nmass_kg = -3.0\n", ":2:", "mechanism.platform.mass_kg"),
+        ("[simulation]\nseeds = 3\n", ":2:", "simulation.seeds: unknown key"),
+        ("[mechanism\n", ":1:", "not valid TOML"),
+    ],
+)
+def test_bad_config_ends_with_one_clear_line(exe, root, tmp_path, text, where, fragment):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text(text)
+    ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
+    r = run(exe, root, ref, tmp_path / "log.csv", config=cfg)
+    assert r.returncode == 2
+    line = r.stderr.strip()
+    assert line.startswith(f"{cfg}{where}") and fragment in line, line
+
+
+def test_usage_and_version(exe):
+    assert subprocess.run([str(exe), "--version"], capture_output=True, text=True).stdout.startswith(
+        "loadersim-controller "
+    )
+    r = subprocess.run([str(exe)], capture_output=True, text=True)
+    assert r.returncode == 2 and "usage" in r.stderr
