@@ -1,9 +1,18 @@
-// Servo-loop timings: one controller step (everything the step does today: inverse-dynamics feed-forward,
-// two PIDs, force loops, flow feed-forward), one plant step (8 RK4 sub-steps), and the simulator's real-time
-// factor (simulated time / wall time, reported as a counter). Run: build/cpp/bench/bench_loop
+// Servo-loop timings (run: build/cpp/bench/bench_loop; see README "Benchmarks"):
+//   BM_ServoStep           one controller step, everything it does: supervisor checks and reference governor,
+//                          inverse-dynamics feed-forward, two PIDs, two force loops, flow feed-forward
+//   BM_PlantStep           one plant step at the simulator's default (2 RK4 sub-steps, mechanism per step)
+//   BM_SimulatorRealTimeFactor  a 10 s closed-loop run; counter real_time_factor = simulated s per wall s
+// `bench_loop --percentiles N` times N servo steps one by one (steady_clock) and prints median, p99, p99.9,
+// max in ns; `bench_loop --steps N` just runs N servo steps (for instruction counts under callgrind).
 #include <benchmark/benchmark.h>
 
+#include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <vector>
 
 #include "loadersim/sim/simulator.hpp"
@@ -11,36 +20,54 @@
 namespace {
 using namespace loadersim;
 
-void BM_ControllerStep(benchmark::State& state) {
-  const Controller c;
-  ControllerState st;
+// Inputs precomputed for 1024 samples of a 2 Hz motion, so that the timing is the step's alone.
+struct ServoFixture {
+  Supervisor sup;
+  ServoState st;
   MechanismData scratch;
-  ControllerInputs in;
-  ControllerOutputs out;
-  in.p_meas = Eigen::Vector4d(90e5, 120e5, 90e5, 120e5);
-  int k = 0;
+  std::vector<ServoInputs> inputs;
+  ServoOutputs out;
+  std::size_t k = 0;
+  ServoFixture() : inputs(1024) {
+    servo_reset(sup, st, MotionState::kEngaged, Vector2(0.5, 0.5 + 0.015));
+    for (std::size_t i = 0; i < inputs.size(); ++i) {
+      const double t = 5e-4 * static_cast<double>(i), w = 2.0 * 3.141592653589793 * 1.953125;  // 1024 samples a period
+      ControllerInputs& c = inputs[i].controller;
+      c.s_ref = Vector2(0.5 + 0.02 * std::sin(w * t), 0.5 + 0.015 * std::cos(w * t));
+      c.s_ref_dot = Vector2(0.02 * w * std::cos(w * t), -0.015 * w * std::sin(w * t));
+      c.s_ref_ddot = Vector2(-0.02 * w * w * std::sin(w * t), -0.015 * w * w * std::cos(w * t));
+      c.s_meas = c.s_ref + Vector2(1e-5 * std::sin(3.0 * t), -2e-5);
+      c.p_meas = Eigen::Vector4d(90e5, 120e5, 90e5, 120e5);
+      inputs[i].supervisor.supply_pressure_pa = 210e5;
+    }
+  }
+  Status step() {
+    const Status s = servo_step(sup, st, scratch, inputs[k], out);
+    k = (k + 1) & 1023;
+    return s;
+  }
+};
+
+void BM_ServoStep(benchmark::State& state) {
+  ServoFixture f;
   for (auto _ : state) {
-    const double t = 5e-4 * k++;
-    in.s_ref = Vector2(0.5 + 0.02 * std::sin(12.6 * t), 0.5 + 0.015 * std::cos(12.6 * t));
-    in.s_ref_dot = Vector2(0.25 * std::cos(12.6 * t), -0.19 * std::sin(12.6 * t));
-    in.s_ref_ddot = Vector2(-3.2 * std::sin(12.6 * t), -2.4 * std::cos(12.6 * t));
-    in.s_meas = in.s_ref + Vector2(1e-5, -2e-5);
-    benchmark::DoNotOptimize(step(c, st, scratch, in, out));
-    benchmark::DoNotOptimize(out.valve);
+    benchmark::DoNotOptimize(f.step());
+    benchmark::DoNotOptimize(f.out.controller.valve);
   }
 }
 
-void BM_PlantStep8(benchmark::State& state) {
+void BM_PlantStep(benchmark::State& state) {
   const Plant plant;
   PlantState x;
   plant.rest_state(Vector2(0.5, 0.5), x);
   PlantData data;
   PlantInputs in;
+  const SimulationParams sp;
   int k = 0;
   for (auto _ : state) {
     in.valve = Vector2(0.05 * std::sin(0.01 * k), 0.04 * std::cos(0.013 * k));
     ++k;
-    benchmark::DoNotOptimize(step(plant, data, x, in, 5e-4, 8));
+    benchmark::DoNotOptimize(step(plant, data, x, in, 5e-4, sp.plant_substeps, sp.mechanism_update));
   }
 }
 
@@ -50,9 +77,10 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
   std::vector<double> r(2 * n), rd(2 * n), rdd(2 * n), s(2 * n);
   for (int k = 0; k < n; ++k) {
     const double t = k * 5e-4, w = 2 * 3.141592653589793 * 2;
-    r[2 * k] = 0.5 + 0.02 * std::sin(w * t), rd[2 * k] = 0.02 * w * std::cos(w * t), rdd[2 * k] = -0.02 * w * w * std::sin(w * t);
-    r[2 * k + 1] = 0.5 + 0.015 * std::sin(w * t), rd[2 * k + 1] = 0.015 * w * std::cos(w * t),
-              rdd[2 * k + 1] = -0.015 * w * w * std::sin(w * t);
+    r[2 * k] = 0.5 + 0.02 * std::sin(w * t), rd[2 * k] = 0.02 * w * std::cos(w * t);
+    rdd[2 * k] = -0.02 * w * w * std::sin(w * t);
+    r[2 * k + 1] = 0.5 + 0.015 * std::sin(w * t), rd[2 * k + 1] = 0.015 * w * std::cos(w * t);
+    rdd[2 * k + 1] = -0.015 * w * w * std::sin(w * t);
   }
   SimulationLog log;
   log.s = s.data();
@@ -61,9 +89,39 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
       benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
-BENCHMARK(BM_ControllerStep)->Repetitions(9)->ReportAggregatesOnly(true);
-BENCHMARK(BM_PlantStep8)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_ServoStep)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlantStep)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimulatorRealTimeFactor)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
+
+int percentiles(long n) {
+  ServoFixture f;
+  for (int i = 0; i < 20000; ++i) f.step();  // warm-up
+  std::vector<double> ns(static_cast<std::size_t>(n));
+  for (long i = 0; i < n; ++i) {
+    const auto a = std::chrono::steady_clock::now();
+    f.step();
+    const auto b = std::chrono::steady_clock::now();
+    ns[static_cast<std::size_t>(i)] = std::chrono::duration<double, std::nano>(b - a).count();
+  }
+  std::sort(ns.begin(), ns.end());
+  auto q = [&](double p) { return ns[std::min(ns.size() - 1, static_cast<std::size_t>(p * static_cast<double>(ns.size())))]; };
+  std::printf("servo step over %ld samples (steady_clock, includes ~20 ns of clock reads): median %.0f ns, p99 %.0f ns, "
+              "p99.9 %.0f ns, max %.0f ns\n", n, q(0.5), q(0.99), q(0.999), ns.back());
+  return 0;
+}
+
 }  // namespace
 
-BENCHMARK_MAIN();
+int main(int argc, char** argv) {
+  if (argc == 3 && std::strcmp(argv[1], "--percentiles") == 0) return percentiles(std::atol(argv[2]));
+  if (argc == 3 && std::strcmp(argv[1], "--steps") == 0) {
+    ServoFixture f;
+    const long n = std::atol(argv[2]);
+    for (long i = 0; i < n; ++i) f.step();
+    return f.out.controller.valve.allFinite() ? 0 : 1;
+  }
+  benchmark::Initialize(&argc, argv);
+  benchmark::RunSpecifiedBenchmarks();
+  benchmark::Shutdown();
+  return 0;
+}
