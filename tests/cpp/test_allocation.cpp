@@ -5,6 +5,7 @@
 
 #include "alloc_guard.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
+#include "test_helpers.hpp"
 
 namespace loadersim::test {
 namespace {
@@ -54,13 +55,7 @@ TEST(Allocation, HotCallsDoNotAllocate) {
 }
 
 TEST(Allocation, HotCallsWithEveryMovingPartDoNotAllocate) {
-  MechanismParams p = MechanismParams::defaults();
-  p.rocker2 = {18.0, 0.5 * (p.A2 + p.B2), Eigen::Vector3d(0.45, 0.40, 0.08).asDiagonal()};
-  p.rocker3 = {15.0, 0.5 * (p.A3 + p.B3), Eigen::Vector3d(0.40, 0.36, 0.07).asDiagonal()};
-  p.cylinder1 = {9.0, 0.15, 0.05};
-  p.piston1 = {4.0, 0.20, 0.03};
-  p.cylinder4 = {7.0, 0.14, 0.04};
-  p.piston4 = {3.0, 0.18, 0.02};
+  const MechanismParams p = with_moving_parts();
   Mechanism model;
   ASSERT_TRUE(model.configure(p).ok());
   EXPECT_EQ(allocations_in_hot_calls(model), 0u);

@@ -16,6 +16,20 @@ inline Eigen::Vector3d axial(const Eigen::Matrix3d& W) {  // vector of the skew 
   return 0.5 * Eigen::Vector3d(W(2, 1) - W(1, 2), W(0, 2) - W(2, 0), W(1, 0) - W(0, 1));
 }
 
+// Default geometry with every optional moving part given a mass (values of the order of real parts; the rocker
+// mass centres slightly off their lines so that no term vanishes by symmetry).
+inline MechanismParams with_moving_parts() {
+  MechanismParams p = MechanismParams::defaults();
+  p.rocker2 = {18.0, 0.5 * (p.A2 + p.B2) + Eigen::Vector3d(0.02, 0.01, 0.0),
+               Eigen::Vector3d(0.45, 0.40, 0.08).asDiagonal()};
+  p.rocker3 = {15.0, 0.5 * (p.A3 + p.B3), Eigen::Vector3d(0.40, 0.36, 0.07).asDiagonal()};
+  p.cylinder1 = {9.0, 0.15, 0.05};
+  p.piston1 = {4.0, 0.20, 0.03};
+  p.cylinder4 = {7.0, 0.14, 0.04};
+  p.piston4 = {3.0, 0.18, 0.02};
+  return p;
+}
+
 inline MechanismData fk(const Mechanism& m, const Vector2& s) {
   MechanismData d;
   const Status st = forward(m, d, s);

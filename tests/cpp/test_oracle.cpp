@@ -5,20 +5,11 @@
 
 #include "loadersim/kinematics/mechanism.hpp"
 #include "loadersim/kinematics/oracle.hpp"
+#include "test_helpers.hpp"
 
 namespace loadersim::test {
 namespace {
 
-MechanismParams with_moving_parts() {
-  MechanismParams p = MechanismParams::defaults();
-  p.rocker2 = {18.0, 0.5 * (p.A2 + p.B2) + Eigen::Vector3d(0.02, 0.01, 0.0), Eigen::Vector3d(0.45, 0.4, 0.08).asDiagonal()};
-  p.rocker3 = {15.0, 0.5 * (p.A3 + p.B3), Eigen::Vector3d(0.40, 0.36, 0.07).asDiagonal()};
-  p.cylinder1 = {9.0, 0.15, 0.05};
-  p.piston1 = {4.0, 0.20, 0.03};
-  p.cylinder4 = {7.0, 0.14, 0.04};
-  p.piston4 = {3.0, 0.18, 0.02};
-  return p;
-}
 
 
 template <class A, class B>
