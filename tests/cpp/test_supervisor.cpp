@@ -255,6 +255,36 @@ TEST(Supervisor, OverrunParksAndFaultsStayLatchedUntilResetWhileParked) {
   EXPECT_EQ(out.faults[9000], 0u);  // reset while parked clears the word
 }
 
+TEST(Supervisor, AParkAtSpeedTowardsAnEndStopStopsShortOfIt) {
+  // A fault while the platform runs towards its end stop faster than the gentle park could stop in the room
+  // left: the park brakes harder (up to the acceleration limit) and stays short of the cushion.
+  const Simulator sim = make();
+  const SupervisorParams& p = sim.supervisor().params();
+  const double dt = sim.controller().dt_s();
+  const int n = 6000;
+  // actuator 1 ramps up at 0.5 m/s from the middle; the overrun trips 8 mm before the soft maximum, where the
+  // gentle park (≈ 1.5 m/s²) would need 85 mm to stop and 68 mm are left to the cushion
+  Ref r{std::vector<double>(2 * n), std::vector<double>(2 * n), std::vector<double>(2 * n)};
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt, v = 0.5;
+    r.s[2 * k] = std::min(0.5 + v * t, p.soft_max_m(0)), r.sd[2 * k] = r.s[2 * k] < p.soft_max_m(0) ? v : 0.0;
+    r.s[2 * k + 1] = 0.5;
+  }
+  Scenario sc;
+  sc.overrun_at = static_cast<int>((p.soft_max_m(0) - 0.008 - 0.5) / 0.5 / dt);
+  const Trace out = run(sim, r, sc);
+  EXPECT_EQ(out.at(sc.overrun_at), MotionState::kParking);
+  double peak_ref = 0, peak_s = 0;
+  for (int k = 0; k < n; ++k) peak_ref = std::max(peak_ref, out.s_ref[2 * k]), peak_s = std::max(peak_s, out.s[2 * k]);
+  const double end_stop = sim.controller().plant().mechanism().params().end_stop_max_m(0);
+  const double cushion = sim.controller().plant().params().cylinder[0].cushion_length_m;
+  EXPECT_LE(peak_ref, end_stop - cushion - 0.005 + 1e-12);
+  EXPECT_LT(peak_s, end_stop - cushion);  // clear of the end stop and its cushion
+  std::printf("park at 0.5 m/s towards the end stop: peak s1 %.4f m (end stop %.3f m, cushion from %.3f m)\n", peak_s,
+              end_stop, end_stop - cushion);
+  EXPECT_NE(out.first(MotionState::kParked, sc.overrun_at), -1);
+}
+
 TEST(Supervisor, ValidatesItsParameters) {
   Supervisor s;
   SupervisorParams p;

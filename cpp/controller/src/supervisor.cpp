@@ -243,9 +243,19 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
              sup.park_accel_mps2()(i), smin, smax, dt,
              st.ref_a(i), p.park_jerk_mps3, kSlowGovernorHz);
     } else {  // PARKING, PARKED: to the park lengths, within the park acceleration, jerk and velocity
-      govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0, p.park_velocity_mps, sup.park_accel_mps2()(i),
-             std::min(smin, sup.park_lengths()(i)), std::max(smax, sup.park_lengths()(i)), dt, st.ref_a(i),
-             p.park_jerk_mps3, kSlowGovernorHz);
+      // The park brakes at its gentle rate unless the platform is moving towards an end stop too fast to stop
+      // short of its cushion (less 5 mm) at that rate: then it brakes as hard as that needs, up to the
+      // acceleration limit. (A fault reaction may cross a soft limit; it must not reach the end stop.)
+      const MechanismParams& mp = plant.mechanism().params();
+      const double guard = plant.params().cylinder[static_cast<std::size_t>(i)].cushion_length_m + 0.005;
+      const double lo = std::min(mp.end_stop_min_m(i) + guard, sup.park_lengths()(i));
+      const double hi = std::max(mp.end_stop_max_m(i) - guard, sup.park_lengths()(i));
+      const double room = v > 0 ? hi - s : s - lo;
+      const double needed = room > 1e-9 ? v * v / (2.0 * room) : p.accel_limit_mps2(i);
+      const double amax = std::clamp(needed * 1.2, sup.park_accel_mps2()(i), p.accel_limit_mps2(i));
+      const double jmax = amax > sup.park_accel_mps2()(i) ? 0.0 : p.park_jerk_mps3;  // hard braking: no jerk limit
+      govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0, std::max(p.park_velocity_mps, std::abs(v)), amax, lo, hi, dt,
+             st.ref_a(i), jmax, kSlowGovernorHz);
     }
     st.ref_s(i) = s;
     st.ref_v(i) = v;
