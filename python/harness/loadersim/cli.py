@@ -51,6 +51,16 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_sizing(args: argparse.Namespace) -> int:
+    """Sizing figures of the hydraulic plant for a configuration (docs/hydraulics.md)."""
+    from .settings import Config
+    from .sizing import report
+
+    cfg = Config.from_toml(args.config) if args.config else Config.default()
+    print(report(cfg))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
@@ -59,6 +69,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     demo.set_defaults(func=cmd_demo)
+    sizing = sub.add_parser("sizing", help="print the plant sizing figures (demands, capability, frequencies)")
+    sizing.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    sizing.set_defaults(func=cmd_sizing)
     return parser
 
 
