@@ -132,7 +132,7 @@ double root_in_pressure_range(const Plant& plant, Fn&& f) {
   double lo = plant.params().supply.tank_pressure_pa, hi = plant.params().supply.supply_pressure_pa;
   if (f(lo) <= 0) return lo;
   if (f(hi) >= 0) return hi;
-  for (int k = 0; k < 48; ++k) {  // 2e7 Pa / 2^48: far below a pascal
+  for (int k = 0; k < 40; ++k) {  // 2e7 Pa / 2^40 ≈ 2e-5 Pa
     const double mid = 0.5 * (lo + hi);
     (f(mid) > 0 ? lo : hi) = mid;
   }
@@ -154,7 +154,7 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
     double p1 = 0, p2 = 0;
     auto pressures = [&](double xv) {
       p1 = p2 = 0.5 * (params_.supply.supply_pressure_pa + params_.supply.tank_pressure_pa);
-      for (int it = 0; it < 6; ++it) {  // internal leakage is a small coupling: converges in a few passes
+      for (int it = 0; it < 4; ++it) {  // internal leakage is a small coupling: converges in a few passes
         p1 = root_in_pressure_range(*this, [&](double p) { return chamber_inflow(*this, i, true, xv, p) - c_il * (p - p2); });
         p2 = root_in_pressure_range(*this, [&](double p) { return chamber_inflow(*this, i, false, xv, p) + c_il * (p1 - p); });
       }
@@ -163,7 +163,7 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
     double lo = -0.5, hi = 0.5;
     const double F = md.F(i);
     if (pressures(lo) > F || pressures(hi) < F) return Status::kSingular;  // cannot hold this pose at rest
-    for (int k = 0; k < 52; ++k) {  // spool position to ~2e-16
+    for (int k = 0; k < 42; ++k) {  // spool position to ~2e-13
       const double mid = 0.5 * (lo + hi);
       (pressures(mid) < F ? lo : hi) = mid;
     }
@@ -292,9 +292,8 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
 
 namespace {
 Status derivatives_frozen(const Plant& plant, PlantData& data, const FrozenMechanics& mech, const PlantState& x,
-                          const PlantInputs& in, PlantState& xd, bool bookkeeping) noexcept {
+                          const PlantInputs& in, PlantState& xd, bool bookkeeping, Vector2& F) noexcept {
   if (!x.allFinite()) return Status::kNonFiniteResult;
-  Vector2 F;
   hydraulics(plant, data, x, in, xd, F, bookkeeping);
   xd.segment<2>(state::kS) = x.segment<2>(state::kSDot);
   xd.segment<2>(state::kSDot) = mech.M_inv * (F - mech.bias);
@@ -302,11 +301,45 @@ Status derivatives_frozen(const Plant& plant, PlantData& data, const FrozenMecha
 }
 }  // namespace
 
+namespace {
+constexpr int kMaxSubsteps = 64;
+
+// Upper estimate of the largest rate −∂ṗ/∂p of the chamber pressures at this state, 1/s: βe/V times the
+// pressure-flow slope of the open land (Kv·o·∂√Δp/∂Δp, laminar below Δp_lam), the null leakage and, where a
+// chamber is above its cracking pressure, the relief valve.
+double pressure_stiffness(const Plant& plant, const PlantState& x, const PlantInputs& in) noexcept {
+  const HydraulicParams& P = plant.params();
+  const double PT = P.supply.tank_pressure_pa, PS = in.supply_on ? P.supply.supply_pressure_pa : PT;
+  double lam = 0.0;
+  for (int i = 0; i < 2; ++i) {
+    const ValveParams& V = P.valve[i];
+    const CylinderParams& C = P.cylinder[i];
+    const double o = std::min(std::abs(x(state::kSpool + i)), 1.0);
+    const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
+    const double xp = x(state::kS + i) - plant.retracted_length_m()(i), L = plant.stroke_m()(i);
+    const double vol[2] = {std::max(C.dead_volume_cap_m3 + A1 * xp, 0.5 * C.dead_volume_cap_m3),
+                           std::max(C.dead_volume_rod_m3 + A2 * (L - xp), 0.5 * C.dead_volume_rod_m3)};
+    for (int c = 0; c < 2; ++c) {
+      const double p = x(state::kP + 2 * i + c);
+      const double dp = std::max(std::min(std::abs(PS - p), std::abs(p - PT)), V.laminar_drop_pa);
+      double slope = plant.valve_gain()(i) * o * 0.5 / std::sqrt(dp) + 2.0 * V.null_leakage_m3ps_pa;
+      if (p > P.supply.relief_pressure_pa) slope += P.supply.relief_gain_m3ps_pa;
+      lam = std::max(lam, P.supply.bulk_modulus_pa / vol[c] * slope);
+    }
+  }
+  return lam;
+}
+}  // namespace
+
 Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
             MechanismUpdate update) noexcept {
   if (!(dt_s > 0) || !std::isfinite(dt_s) || substeps < 1) return Status::kNonFiniteInput;
   if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
-  const double h = dt_s / substeps;
+  // RK4 is stable for λ·h up to ≈ 2.8 on the real axis. Where the pressure states are stiff (a wide-open land
+  // whose drop is in the laminar region, an open relief valve) take as many sub-steps as keep λ·h ≤ 2.
+  const double lam = pressure_stiffness(plant, x, in);
+  const int n_sub = std::min(std::max(substeps, static_cast<int>(std::ceil(lam * dt_s / 2.0))), kMaxSubsteps);
+  const double h = dt_s / n_sub;
   const double p_vap = plant.params().supply.vapour_pressure_pa;
   PlantState k1, k2, k3, k4, xt;
   FrozenMechanics frozen;
@@ -323,13 +356,27 @@ Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInput
     if (!(det > 0)) return Status::kSingular;
     frozen.M_inv = data.mech.M.inverse();
   }
+  Vector2 F;
   auto f = [&](const PlantState& xs, PlantState& out, bool bookkeeping = false) {
     return update == MechanismUpdate::kEveryStage ? derivatives(plant, data, xs, in, out)
-                                                  : derivatives_frozen(plant, data, frozen, xs, in, out, bookkeeping);
+                                                  : derivatives_frozen(plant, data, frozen, xs, in, out, bookkeeping, F);
   };
-  for (int n = 0; n < substeps; ++n) {
-    Status st = f(x, k1);
-    if (st != Status::kOk) return st;
+  for (int n = 0; n < n_sub; ++n) {
+    Status st = Status::kOk;
+    if (n == 0 && update == MechanismUpdate::kEveryStep && data.cache.valid && data.cache.supply_on == in.supply_on &&
+        data.cache.x == x) {
+      // The last step ended by evaluating the hydraulics at exactly this state: everything but the spool's
+      // response to the new command and the (newly frozen) mechanics carries over.
+      k1 = data.cache.x_dot;
+      for (int i = 0; i < 2; ++i) {
+        const Plant::AxisConstants& k = plant.axis_constants(i);
+        k1(state::kSpoolRate + i) = k.wv_sq * (std::clamp(in.valve(i), -1.0, 1.0) - x(state::kSpool + i)) -
+                                    k.two_zeta_wv * x(state::kSpoolRate + i);
+      }
+      k1.segment<2>(state::kSDot) = frozen.M_inv * (data.cache.force - frozen.bias);
+    } else if ((st = f(x, k1)) != Status::kOk) {
+      return st;
+    }
     xt = x + 0.5 * h * k1;
     if ((st = f(xt, k2)) != Status::kOk) return st;
     xt = x + 0.5 * h * k2;
@@ -341,6 +388,11 @@ Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInput
   }
   const Status st = f(x, k1, true);  // data at the end state
   data.s_ddot = k1.segment<2>(state::kSDot);
+  data.cache.valid = st == Status::kOk && update == MechanismUpdate::kEveryStep;
+  data.cache.x = x;
+  data.cache.x_dot = k1;
+  data.cache.force = F;
+  data.cache.supply_on = in.supply_on;
   return st;
 }
 

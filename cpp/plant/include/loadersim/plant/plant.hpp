@@ -95,6 +95,14 @@ struct PlantData {
   double friction_loss_w = 0.0;    // F_f·v
   double end_stop_power_w = 0.0;   // power the end stops and cushions take out
   double compression_power_w = 0.0;  // Σ p·V·ṗ/βe: power going into (or out of) oil compression
+  // The last evaluation of a step, reused by the first stage of the next one when the state is unchanged.
+  struct Cache {
+    bool valid = false;
+    bool supply_on = true;
+    Eigen::Matrix<double, 12, 1> x = Eigen::Matrix<double, 12, 1>::Zero();
+    Eigen::Matrix<double, 12, 1> x_dot = Eigen::Matrix<double, 12, 1>::Zero();
+    Vector2 force = Vector2::Zero();
+  } cache;
   Status status = Status::kOk;
 };
 
@@ -148,8 +156,10 @@ enum class MechanismUpdate : std::uint8_t {
                     // the hydraulic states are still sub-stepped. The simulator's default.
 };
 
-/// Advance the state by dt_s with `substeps` RK4 steps; pressures are clamped to [p_vap, ∞) after each
-/// sub-step (cavitation). Fills `data` at the end state (its `mech` only with kEveryStage). Real-time safe.
+/// Advance the state by dt_s with at least `substeps` RK4 steps — more where the pressure states are stiff
+/// (a wide-open land near zero drop, an open relief valve), so that λ·h ≤ 2 (at most 64); pressures are
+/// clamped to [p_vap, ∞) after each sub-step (cavitation). Fills `data` at the end state (its `mech` only with
+/// kEveryStage). Real-time safe.
 Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
             MechanismUpdate update = MechanismUpdate::kEveryStage) noexcept;
 

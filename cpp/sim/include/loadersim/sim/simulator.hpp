@@ -19,7 +19,7 @@ struct SensorParams {
 };
 
 struct SimulationParams {
-  int plant_substeps = 2;   // RK4 sub-steps per controller sample
+  int plant_substeps = 1;   // RK4 sub-steps per controller sample, at least (more where stiff: plant.hpp)
   MechanismUpdate mechanism_update = MechanismUpdate::kEveryStep;  // see plant.hpp; kEveryStage = reference
   std::uint64_t seed = 1;   // sensor noise
 };
