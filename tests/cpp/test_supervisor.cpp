@@ -285,6 +285,33 @@ TEST(Supervisor, AParkAtSpeedTowardsAnEndStopStopsShortOfIt) {
   EXPECT_NE(out.first(MotionState::kParked, sc.overrun_at), -1);
 }
 
+TEST(Supervisor, ParkDuringEngageHoldCommandAndOffFromHold) {
+  const Simulator sim = make();
+  const int n = 8000;
+  const Ref r = sine_ref(n, sim.controller().dt_s(), 0.01, 0.008, 0.5);
+  Scenario a;  // park requested while still engaging
+  a.start = MotionState::kParked;
+  a.engage_at = 10;
+  a.park_at = 500;  // inside the 0.5 s pressure-up phase
+  const Trace ta = run(sim, r, a);
+  EXPECT_EQ(ta.at(499), MotionState::kEngaging);
+  EXPECT_EQ(ta.at(500), MotionState::kParking);
+  EXPECT_NE(ta.first(MotionState::kParked, 500), -1);
+  Scenario b;  // operator hold while engaged, then off from HOLD; a reset in OFF is accepted
+  b.hold_at = 1000;
+  b.off_at = 3000;
+  b.engage_at = 2000;  // refused in HOLD: only OFF leaves it
+  b.reset_at = 3500;
+  const Trace tb = run(sim, r, b);
+  EXPECT_EQ(tb.at(999), MotionState::kEngaged);
+  EXPECT_EQ(tb.at(1000), MotionState::kHold);
+  EXPECT_EQ(tb.valve[2 * 1001], 0.0);
+  EXPECT_EQ(tb.at(2001), MotionState::kHold);
+  EXPECT_EQ(tb.at(3000), MotionState::kOff);
+  EXPECT_EQ(tb.at(n - 1), MotionState::kOff);
+  EXPECT_EQ(tb.faults[n - 1], 0u);
+}
+
 TEST(Supervisor, ValidatesItsParameters) {
   Supervisor s;
   SupervisorParams p;
