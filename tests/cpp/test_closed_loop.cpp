@@ -151,6 +151,33 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoup
   EXPECT_LT(worst, 1e-6);  // 1 µm on a 40 mm motion
 }
 
+TEST(Controller, RetuneWhileRunningIsBumpless) {
+  Controller c;
+  ControllerState st;
+  MechanismData scratch;
+  ControllerInputs in;
+  in.p_meas = Eigen::Vector4d(90e5, 120e5, 90e5, 120e5);
+  ControllerOutputs out;
+  for (int k = 0; k < 300; ++k) {  // a lasting error builds up the integrals
+    in.s_ref = Vector2(0.502, 0.499);
+    in.s_meas = Vector2(0.5, 0.5);
+    ASSERT_EQ(step(c, st, scratch, in, out), Status::kOk);
+  }
+  Controller same = c;
+  ControllerState same_st = st;
+  ControllerOutputs ref_out;
+  ASSERT_EQ(step(same, same_st, scratch, in, ref_out), Status::kOk);  // what the old gains give next
+  ControllerParams p = c.params();
+  p.axis[0].position.kp *= 1.7;
+  p.axis[1].position.ki *= 2.5;
+  ASSERT_TRUE(c.retune(p, st).ok());
+  ASSERT_EQ(step(c, st, scratch, in, out), Status::kOk);
+  EXPECT_NEAR(out.force_demand(0), ref_out.force_demand(0), 1e-9 * std::abs(ref_out.force_demand(0)) + 1e-9);
+  EXPECT_NEAR(out.force_demand(1), ref_out.force_demand(1), 1e-9 * std::abs(ref_out.force_demand(1)) + 1e-9);
+  p.rate_hz = 4000;
+  EXPECT_EQ(c.retune(p, st).field, "controller.rate_hz");
+}
+
 TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
   const Controller c;
   ControllerState st;

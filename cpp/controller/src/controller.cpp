@@ -60,6 +60,17 @@ ConfigError Controller::configure(const Plant& plant, const ControllerParams& p)
   return {};
 }
 
+ConfigError Controller::retune(const ControllerParams& p, ControllerState& st) {
+  Controller next;
+  if (ConfigError e = next.configure(plant_, p)) return e;
+  if (p.rate_hz != params_.rate_hz) return {"controller.rate_hz", "cannot change while running"};
+  for (int i = 0; i < 2; ++i)
+    pid_retune(pid_gains_[i], next.pid_gains_[i], st.pid[i], st.last_error(i), dt_s());
+  params_ = p;
+  pid_gains_ = next.pid_gains_;
+  return {};
+}
+
 Status step(const Controller& c, ControllerState& st, MechanismData& scratch, const ControllerInputs& in,
             ControllerOutputs& out) noexcept {
   if (!in.s_ref.allFinite() || !in.s_ref_dot.allFinite() || !in.s_ref_ddot.allFinite() ||
@@ -80,6 +91,7 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
     const double ff = a.id_ff_gain * f_ff(i);
     const PidOutput o = pid_update(c.position_gains()[i], st.pid[i], in.s_ref(i), in.s_meas(i), dt, ff,
                                    st.valve_saturation[i]);
+    st.last_error(i) = in.s_ref(i) - in.s_meas(i);
     const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
     const double p1 = in.p_meas(2 * i), p2 = in.p_meas(2 * i + 1);
     const double f_meas = A1 * p1 - A2 * p2;

@@ -62,6 +62,7 @@ struct ControllerOutputs {
 struct ControllerState {
   std::array<PidState, 2> pid;
   std::array<int, 2> valve_saturation{{0, 0}};  // of the previous sample, fed to the PID
+  Vector2 last_error = Vector2::Zero();          // s_ref − s_meas of the previous sample (for bumpless retunes)
 };
 
 class Controller {
@@ -72,6 +73,9 @@ class Controller {
   const ControllerParams& params() const noexcept { return params_; }
   const Plant& plant() const noexcept { return plant_; }
   double dt_s() const noexcept { return 1.0 / params_.rate_hz; }
+  /// Changes the gains while running, without a bump in the force demand: the PIDs' integrals absorb the
+  /// change (pid_retune). Not real-time safe (validates); on error nothing changes.
+  ConfigError retune(const ControllerParams& params, ControllerState& state);
   /// The outer-loop gains with the force limits this plant allows.
   const std::array<PidGains, 2>& position_gains() const noexcept { return pid_gains_; }
 
