@@ -27,11 +27,97 @@ namespace {
 
 using namespace loadersim;
 
+// The parsed configuration as JSON, keys as in the TOML file (and as Python's Config.to_dict()).
+void print_config(const cli::FileConfig& c) {
+  std::ostringstream o;
+  o.precision(17);
+  auto vec = [&](const double* v, int n) {
+    o << "[";
+    for (int i = 0; i < n; ++i) o << (i ? ", " : "") << v[i];
+    o << "]";
+  };
+  auto key = [&](const char* k) { o << "\"" << k << "\": "; };
+  const MechanismParams& m = c.mechanism;
+  o << "{\"mechanism\": {";
+  key("gravity_mps2");
+  o << m.gravity_mps2 << ", \"points\": {";
+  const char* names[] = {"A1", "B1", "A2", "A3", "B2", "B3", "C4", "A4"};
+  const Eigen::Vector3d* pts[] = {&m.A1, &m.B1, &m.A2, &m.A3, &m.B2, &m.B3, &m.C4, &m.A4};
+  for (int i = 0; i < 8; ++i) {
+    o << (i ? ", " : "");
+    key(names[i]);
+    vec(pts[i]->data(), 3);
+  }
+  o << "}, \"platform\": {";
+  key("mass_kg");
+  o << m.platform_mass_kg << ", ";
+  key("com_m");
+  vec(m.platform_com_m.data(), 3);
+  o << ", ";
+  key("inertia_kgm2");
+  o << "[";
+  for (int r = 0; r < 3; ++r) {
+    const Eigen::Vector3d row = m.platform_inertia_kgm2.row(r).transpose();
+    o << (r ? ", " : "");
+    vec(row.data(), 3);
+  }
+  o << "]}, \"workspace\": {";
+  key("roll_max_deg");
+  o << m.workspace_roll_max_rad * 57.29577951308232 << ", ";
+  key("pitch_max_deg");
+  o << m.workspace_pitch_max_rad * 57.29577951308232 << "}, \"actuators\": {";
+  const double s1[2] = {m.end_stop_min_m(0), m.end_stop_max_m(0)}, s4[2] = {m.end_stop_min_m(1), m.end_stop_max_m(1)};
+  key("s1_end_stops_m");
+  vec(s1, 2);
+  o << ", ";
+  key("s4_end_stops_m");
+  vec(s4, 2);
+  o << "}}, \"hydraulics\": {\"supply\": {";
+  const SupplyParams& sp = c.hydraulics.supply;
+  o << "\"supply_pressure_pa\": " << sp.supply_pressure_pa << ", \"tank_pressure_pa\": " << sp.tank_pressure_pa
+    << ", \"relief_pressure_pa\": " << sp.relief_pressure_pa << ", \"relief_gain_m3ps_pa\": " << sp.relief_gain_m3ps_pa
+    << ", \"vapour_pressure_pa\": " << sp.vapour_pressure_pa << ", \"bulk_modulus_pa\": " << sp.bulk_modulus_pa << "}";
+  for (int i = 0; i < 2; ++i) {
+    const ValveParams& v = c.hydraulics.valve[static_cast<std::size_t>(i)];
+    const CylinderParams& y = c.hydraulics.cylinder[static_cast<std::size_t>(i)];
+    o << ", \"actuator" << (i == 0 ? 1 : 4) << "\": {\"valve\": {\"rated_flow_m3ps\": " << v.rated_flow_m3ps
+      << ", \"rated_drop_pa\": " << v.rated_drop_pa << ", \"bandwidth_hz\": " << v.bandwidth_hz << ", \"damping\": "
+      << v.damping << ", \"lap\": " << v.lap << ", \"null_leakage_m3ps_pa\": " << v.null_leakage_m3ps_pa
+      << ", \"laminar_drop_pa\": " << v.laminar_drop_pa << "}, \"cylinder\": {\"bore_m\": " << y.bore_m
+      << ", \"rod_m\": " << y.rod_m << ", \"dead_volume_cap_m3\": " << y.dead_volume_cap_m3
+      << ", \"dead_volume_rod_m3\": " << y.dead_volume_rod_m3 << ", \"internal_leakage_m3ps_pa\": "
+      << y.internal_leakage_m3ps_pa << ", \"viscous_nspm\": " << y.viscous_nspm << ", \"coulomb_n\": " << y.coulomb_n
+      << ", \"static_n\": " << y.static_n << ", \"stribeck_velocity_mps\": " << y.stribeck_velocity_mps
+      << ", \"friction_smoothing_mps\": " << y.friction_smoothing_mps << ", \"end_stop_stiffness_npm\": "
+      << y.end_stop_stiffness_npm << ", \"end_stop_damping_nspm\": " << y.end_stop_damping_nspm
+      << ", \"cushion_length_m\": " << y.cushion_length_m << ", \"cushion_damping_nspm\": " << y.cushion_damping_nspm
+      << "}}";
+  }
+  const ControllerParams& k = c.controller;
+  o << "}, \"controller\": {\"rate_hz\": " << k.rate_hz << ", \"feedforward\": " << (k.feedforward ? "true" : "false")
+    << ", \"flow_feedforward\": " << (k.flow_feedforward ? "true" : "false") << ", \"id_feedforward\": "
+    << (k.id_feedforward ? "true" : "false") << ", \"force_limit_fraction\": " << k.force_limit_fraction
+    << ", \"min_valve_drop_pa\": " << k.min_valve_drop_pa;
+  for (int i = 0; i < 2; ++i) {
+    const AxisGains& a = k.axis[static_cast<std::size_t>(i)];
+    o << ", \"actuator" << (i == 0 ? 1 : 4) << "\": {\"kp\": " << a.position.kp << ", \"ki\": " << a.position.ki
+      << ", \"kd\": " << a.position.kd << ", \"tau_s\": " << a.position.tau_s << ", \"kt\": " << a.position.kt
+      << ", \"force_gain_per_n\": " << a.force_gain_per_n << ", \"flow_ff_gain\": " << a.flow_ff_gain
+      << ", \"id_ff_gain\": " << a.id_ff_gain << "}";
+  }
+  const SimulationParams& sim = c.simulation;
+  o << "}, \"simulation\": {\"plant_substeps\": " << sim.plant_substeps << ", \"seed\": " << sim.seed
+    << ", \"mechanism_update\": \"" << (sim.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step")
+    << "\"}}";
+  std::cout << o.str() << "\n";
+}
+
 int usage(std::ostream& os, int code) {
   os << "usage: loadersim-controller --config FILE --reference CSV --out CSV\n"
         "  --config FILE     loadersim TOML configuration (configs/default.toml shows every key)\n"
         "  --reference CSV   header t,s1,s4 (s, m) or t,roll,pitch (s, rad); time strictly increasing\n"
         "  --out CSV         log, one row per controller sample\n"
+        "  --print-config    print the parsed configuration as JSON and exit (needs --config)\n"
         "  --version         print the version\n";
   return code;
 }
@@ -126,6 +212,7 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
 
 int main(int argc, char** argv) {
   std::string config, reference, out;
+  bool print = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
     auto value = [&](std::string& dst) {
@@ -138,14 +225,19 @@ int main(int argc, char** argv) {
     if (a == "--config" && value(config)) continue;
     if (a == "--reference" && value(reference)) continue;
     if (a == "--out" && value(out)) continue;
+    if (a == "--print-config") {
+      print = true;
+      continue;
+    }
     std::cerr << "loadersim-controller: unknown or incomplete argument '" << a << "'\n";
     return usage(std::cerr, 2);
   }
-  if (config.empty() || reference.empty() || out.empty()) return usage(std::cerr, 2);
+  if (config.empty() || (!print && (reference.empty() || out.empty()))) return usage(std::cerr, 2);
 
   cli::FileConfig cfg;
   std::string err;
   if (!cli::read_config(config, cfg, err)) return std::cerr << err << "\n", 2;
+  if (print) return print_config(cfg), 0;
   Simulator sim;
   if (!cli::build_simulator(cfg, sim, err)) return std::cerr << err << "\n", 2;
   const Mechanism& mech = sim.controller().plant().mechanism();

@@ -106,6 +106,28 @@ def test_bad_config_ends_with_one_clear_line(exe, root, tmp_path, text, where, f
     assert line.startswith(f"{cfg}{where}") and fragment in line, line
 
 
+def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
+    """Two readers of one schema: the binary's (toml++) and Python's, on the shipped file and on a changed one."""
+    import json
+
+    changed = tmp_path / "changed.toml"
+    changed.write_text(
+        "[mechanism.platform]\nmass_kg = 340.0\n[hydraulics.actuator4.valve]\nbandwidth_hz = 140.0\n"
+        "[controller]\nfeedforward = false\n[controller.actuator1]\nkp = 1.5e6\n[simulation]\nseed = 7\n"
+    )
+    for path in (root / "configs" / "default.toml", changed):
+        r = subprocess.run([str(exe), "--config", str(path), "--print-config"], capture_output=True, text=True)
+        assert r.returncode == 0, r.stderr
+        cpp = json.loads(r.stdout)
+        py = loadersim.Config.from_toml(path).to_dict()
+        for section in ("hydraulics", "controller", "simulation"):
+            assert cpp[section] == py[section], section  # 17 digits: doubles round-trip exactly
+        m_cpp, m_py = cpp["mechanism"], py["mechanism"]
+        for key in ("points", "platform", "actuators", "workspace"):
+            for k, v in m_py[key].items():
+                np.testing.assert_allclose(m_cpp[key][k], v, rtol=1e-14, atol=1e-15, err_msg=f"{key}.{k}")
+
+
 def test_usage_and_version(exe):
     assert subprocess.run([str(exe), "--version"], capture_output=True, text=True).stdout.startswith(
         "loadersim-controller "
