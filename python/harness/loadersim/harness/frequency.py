@@ -1,0 +1,110 @@
+"""Closed-loop frequency response of one axis on the nonlinear simulation, by stepped sines.
+
+Each frequency is its own simulation (independent, so they run in parallel threads: the C++ loop releases
+the GIL). The platform starts at rest at the pose; the reference is pose + amplitude·sin(ωt) on the chosen
+actuator (the other holds), with consistent ṡ and s̈; after `settle_periods` the response is fitted by least
+squares to a + b·sin ωt + c·cos ωt over whole periods. Sensor noise is switched off for the measurement (it
+would only add variance); everything else is the configured loop, supervisor included.
+"""
+
+from __future__ import annotations
+
+from concurrent.futures import ThreadPoolExecutor
+
+import numpy as np
+
+from ..settings import Config
+from ..simulator import Simulator
+
+__all__ = ["first_crossing_hz", "measure_frequency_response"]
+
+
+def _one(
+    sim: Simulator,
+    s0: np.ndarray,
+    axis: int,
+    f_hz: float,
+    amplitude_m: float,
+    settle_periods: int,
+    measure_periods: int,
+) -> tuple[float, float, str]:
+    dt = sim.dt_s
+    w = 2 * np.pi * f_hz
+    n_settle = round(settle_periods / f_hz / dt)
+    n_measure = round(measure_periods / f_hz / dt)
+    t = np.arange(n_settle + n_measure) * dt
+    s = np.tile(s0, (t.size, 1))
+    sd = np.zeros_like(s)
+    sdd = np.zeros_like(s)
+    s[:, axis] += amplitude_m * np.sin(w * t)
+    sd[:, axis] = amplitude_m * w * np.cos(w * t)
+    sdd[:, axis] = -amplitude_m * w * w * np.sin(w * t)
+    r = sim.run(t, s, s_ref_dot=sd, s_ref_ddot=sdd)
+    final = r.state_names()[-1]
+    tt, y = t[n_settle:], r.s[n_settle:, axis] - s0[axis]
+    basis = np.column_stack([np.sin(w * tt), np.cos(w * tt), np.ones_like(tt)])
+    b, c, _ = np.linalg.lstsq(basis, y, rcond=None)[0]
+    return float(np.hypot(b, c) / amplitude_m), float(np.degrees(np.arctan2(c, b))), final
+
+
+def measure_frequency_response(
+    cfg: Config,
+    axis: int,
+    freqs_hz,
+    amplitude_m: float = 0.002,
+    pose=(0.0, 0.0),
+    payload: float = 1.0,
+    feedforward: bool = True,
+    settle_periods: int = 4,
+    measure_periods: int = 6,
+    workers: int = 2,
+):
+    """Gain (s/s_ref, absolute) and phase (deg) of `axis` (0: actuator 1, 1: actuator 4) at `freqs_hz` (Hz),
+    measured on the nonlinear C++ loop at `pose` = (roll, pitch) rad with the payload factor (mass and inertia
+    scaled together). Returns (freqs_hz, gain, phase_deg). Raises RuntimeError if the supervisor left ENGAGED
+    (the measurement would not be of the servo loop)."""
+    if axis not in (0, 1):
+        raise ValueError(f"axis must be 0 (actuator 1) or 1 (actuator 4), got {axis!r}")
+    freqs = np.asarray(freqs_hz, dtype=float)
+    if freqs.ndim != 1 or freqs.size == 0 or np.any(~np.isfinite(freqs)) or np.any(freqs <= 0):
+        raise ValueError("freqs_hz must be a non-empty 1-D array of positive frequencies")
+    if not (np.isfinite(amplitude_m) and amplitude_m > 0):
+        raise ValueError(f"amplitude_m must be positive, got {amplitude_m!r}")
+    c = cfg.copy()
+    c.controller.feedforward = bool(feedforward)
+    c.sensors.displacement_noise_m = 0.0
+    c.sensors.pressure_noise_pa = 0.0
+    c.mechanism.platform_mass_kg *= payload
+    c.mechanism.platform_inertia_kgm2 = np.asarray(c.mechanism.platform_inertia_kgm2) * payload
+    sim = Simulator(c)
+    from ..mechanism import Mechanism
+
+    s0 = Mechanism(c.mechanism).inverse(float(pose[0]), float(pose[1]))
+    with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
+        results = list(
+            ex.map(lambda f: _one(sim, s0, axis, float(f), amplitude_m, settle_periods, measure_periods), freqs)
+        )
+    for f, (_, _, final) in zip(freqs, results, strict=True):
+        if final != "ENGAGED":
+            raise RuntimeError(f"at {f:g} Hz the supervisor ended in {final}: lower the amplitude")
+    gain = np.array([g for g, _, _ in results])
+    phase = np.array([p for _, p, _ in results])
+    return freqs, gain, phase
+
+
+def first_crossing_hz(freqs_hz, gain, dbdrop: float = -3.0) -> float:
+    """First frequency where the gain falls below its low-frequency value times 10^(dbdrop/20), interpolated in
+    log-frequency and dB between the bracketing samples; inf if it never does within the data. The reference
+    level is the gain at the lowest frequency."""
+    f = np.asarray(freqs_hz, dtype=float)
+    g_db = 20 * np.log10(np.asarray(gain, dtype=float))
+    level = g_db[0] + dbdrop
+    below = np.flatnonzero(g_db < level)
+    if below.size == 0:
+        return float("inf")
+    k = int(below[0])
+    if k == 0:
+        return float(f[0])
+    x0, x1 = np.log(f[k - 1]), np.log(f[k])
+    y0, y1 = g_db[k - 1], g_db[k]
+    return float(np.exp(x0 + (level - y0) * (x1 - x0) / (y1 - y0)))
