@@ -139,6 +139,10 @@ TEST(Supervisor, ReferenceIsClampedToTheLimitsCountedAndNeverPassedOn) {
   EXPECT_LE(smax, p.soft_max_m(0) + 1e-12);
   EXPECT_GE(smin, p.soft_min_m(0) - 1e-12);
   EXPECT_LE(vmax, p.velocity_limit_mps(0) + 1e-6);
+  double amax = 0;
+  for (int k = 2; k < n; ++k)
+    amax = std::max(amax, std::abs(out.s_ref[2 * k] - 2 * out.s_ref[2 * k - 2] + out.s_ref[2 * k - 4]) / (dt * dt));
+  EXPECT_LE(amax, p.accel_limit_mps2(0) * 1.001);  // the braking envelope is reached within the acceleration limit
   EXPECT_GT(out.summary.report.clamp_position[0] + out.summary.report.clamp_velocity[0], 100u);
   EXPECT_EQ(out.summary.report.clamp_position[1], 0u);  // the other axis stayed inside
   EXPECT_EQ(out.summary.report.faults, 0u);             // limiting is not a fault
@@ -164,21 +168,86 @@ TEST(Supervisor, FollowingErrorParksWithinTheAccelerationBound) {
   const Simulator sim = make(sp);
   const double dt = sim.controller().dt_s();
   const int n = 8000;
-  const Ref r = sine_ref(n, dt, 0.015, 0.005, 6.0);
+  // the amplitude ramps in over 1 s, so the loop is engaged and moving when it loses track
+  Ref r = sine_ref(n, dt, 0.015, 0.005, 6.0);
+  for (int k = 0; k < n; ++k) {
+    const double e = std::min(1.0, k * dt / 1.0);
+    for (int i = 0; i < 2; ++i) r.s[2 * k + i] = 0.5 + e * (r.s[2 * k + i] - 0.5), r.sd[2 * k + i] *= e, r.sdd[2 * k + i] *= e;
+  }
   const Trace out = run(sim, r, Scenario{});
   const int trip = out.first(MotionState::kParking);
-  ASSERT_GT(trip, 0);
+  ASSERT_GT(trip, 100);
   EXPECT_TRUE(out.faults[trip] & kFaultFollowingError);
   const int parked = out.first(MotionState::kParked, trip);
   ASSERT_GT(parked, 0) << "state at end " << to_string(out.at(n - 1));
   EXPECT_LT((parked - trip) * dt, 3.0);
-  // The platform cannot stop accelerating at the instant of the trip (it was moving at 6 Hz, ±15 mm, ≈ 21 m/s²
-  // at the actuator); the bound applies to the park itself, after the servo's transition of 50 ms.
+  // The platform cannot stop accelerating at the instant of the trip: the park starts at the measured position
+  // and velocity with zero acceleration, and the servo takes the motion's own acceleration out within its
+  // response time. Within those first 50 ms |a(O_k)| must stay of the motion's order (≤ 1.25× its peak before
+  // the trip; measured 1.09×); after them the 0.3 g bound holds.
   const int settle = trip + static_cast<int>(0.05 / dt);
+  const double before = max_com_accel(sim, out, trip - static_cast<int>(0.05 / dt), trip);
+  const double transition = max_com_accel(sim, out, trip, settle);
   const double a = max_com_accel(sim, out, settle, parked);
-  std::printf("park after following error: %.3f s, max |a(O_k)| %.3f m/s^2 from 50 ms after the trip\n",
-              (parked - trip) * dt, a);
+  std::printf("park after following error: %.3f s; |a(O_k)| max %.2f before the trip, %.2f in the 50 ms after, "
+              "%.3f m/s^2 then\n", (parked - trip) * dt, before, transition, a);
+  EXPECT_LE(transition, std::max(1.25 * before, 0.3 * 9.81));
   EXPECT_LE(a, 0.3 * 9.81);
+}
+
+TEST(Supervisor, APositionStepInTheReferenceIsGovernedAndCounted) {
+  const Simulator sim = make();
+  const SupervisorParams& p = sim.supervisor().params();
+  const double dt = sim.controller().dt_s();
+  const int n = 2000;
+  Ref r{std::vector<double>(2 * n, 0.5), std::vector<double>(2 * n), std::vector<double>(2 * n)};
+  for (int k = 1000; k < n; ++k) r.s[2 * k] = 0.53;  // 30 mm step, no ṡ or s̈ to explain it
+  const Trace out = run(sim, r, Scenario{});
+  double vmax = 0;
+  for (int k = 1; k < n; ++k) vmax = std::max(vmax, std::abs(out.s_ref[2 * k] - out.s_ref[2 * k - 2]) / dt);
+  EXPECT_LE(vmax, p.velocity_limit_mps(0) + 1e-6);
+  EXPECT_GT(out.summary.report.clamp_velocity[0] + out.summary.report.clamp_acceleration[0], 0u);
+  EXPECT_NEAR(out.s_ref[2 * (n - 1)], 0.53, 1e-6);  // and it gets there
+  EXPECT_EQ(out.at(n - 1), MotionState::kEngaged);
+}
+
+TEST(Supervisor, EngagingOntoAMovingReferenceHandsOverAndATimeoutParks) {
+  const Simulator sim = make();
+  const int n = 8000;
+  const Ref r = sine_ref(n, sim.controller().dt_s(), 0.02, 0.015, 2.0);
+  Scenario sc;
+  sc.start = MotionState::kParked;
+  sc.engage_at = 0;
+  const Trace out = run(sim, r, sc);
+  EXPECT_NE(out.first(MotionState::kEngaged), -1);
+  EXPECT_EQ(out.summary.report.faults, 0u);
+  SupervisorParams sp;
+  sp.engage_timeout_s = 0.01;  // far too short for a 10 mm ramp at 0.05 m/s
+  const Simulator quick = make(sp);
+  Ref far = sine_ref(n, quick.controller().dt_s(), 0.0, 0.0, 1.0);
+  for (int k = 0; k < n; ++k) far.s[2 * k] = 0.51;
+  const Trace t2 = run(quick, far, sc);
+  const int parking = t2.first(MotionState::kParking);
+  ASSERT_GT(parking, 0);
+  EXPECT_TRUE(t2.faults[parking] & kFaultEngageTimeout);
+}
+
+TEST(Supervisor, DisplacementOutOfRangeAndNonFiniteReadingsHold) {
+  SensorParams sensors;
+  sensors.displacement_offset_m(1) = 0.2;  // reads beyond the end stop
+  const Simulator bad = make(SupervisorParams{}, sensors);
+  const int n = 1000;
+  const Ref r = sine_ref(n, bad.controller().dt_s(), 0.0, 0.0, 1.0);
+  const Trace a = run(bad, r, Scenario{});
+  EXPECT_TRUE(a.faults[0] & kFaultDisplacementRange);
+  EXPECT_EQ(a.at(0), MotionState::kHold);
+  const Simulator sim = make();
+  Scenario sc;
+  sc.sensor_nan_at = 300;
+  const Trace b = run(sim, r, sc);
+  EXPECT_TRUE(b.faults[300] & kFaultInputNonFinite);
+  EXPECT_EQ(b.at(300), MotionState::kHold);
+  EXPECT_EQ(b.valve[2 * 301], 0.0);
 }
 
 TEST(Supervisor, PressureAboveTheWorkingLimitParks) {
@@ -214,8 +283,10 @@ TEST(Supervisor, SupplyLossNullsTheValvesWithinOneSample) {
   EXPECT_LE(hold, 1001);  // detected at the next measurement
   EXPECT_TRUE(out.faults[hold] & kFaultSupplyLost);
   for (int k = hold + 1; k < n; ++k) ASSERT_EQ(out.valve[2 * k], 0.0) << k;  // null from the next sample on
-  // on trapped oil the platform moves little: within 20 mm over the remaining 1.5 s
-  EXPECT_LT(std::abs(out.s[2 * (n - 1)] - out.s[2 * hold]), 0.02);
+  // on trapped oil the platform creeps with the valve null leakage only: well under 1 mm in 1.5 s
+  const double creep = std::max(std::abs(out.s[2 * (n - 1)] - out.s[2 * hold]), std::abs(out.s[2 * (n - 1) + 1] - out.s[2 * hold + 1]));
+  std::printf("creep on trapped oil after supply loss: %.3f mm in %.2f s\n", 1e3 * creep, (n - 1 - hold) * 5e-4);
+  EXPECT_LT(creep, 1e-3);
 }
 
 TEST(Supervisor, DisplacementSensorFaultsHold) {
@@ -234,7 +305,8 @@ TEST(Supervisor, DisplacementSensorFaultsHold) {
   const int hold = b.first(MotionState::kHold);
   ASSERT_GT(hold, 800);
   EXPECT_TRUE(b.faults[hold] & kFaultDisplacementStuck);
-  EXPECT_LE(hold - 800, sim.supervisor().params().stuck_samples + 400);  // bounded (the valve must be driving)
+  std::printf("stuck reading detected after %d samples\n", hold - 800);
+  EXPECT_LE(hold - 800, sim.supervisor().params().stuck_samples + 20);  // the valve drives throughout here
 }
 
 TEST(Supervisor, OverrunParksAndFaultsStayLatchedUntilResetWhileParked) {
@@ -316,10 +388,22 @@ TEST(Supervisor, ValidatesItsParameters) {
   Supervisor s;
   SupervisorParams p;
   p.soft_max_m = Vector2(0.70, 0.55);  // beyond actuator 1's end stop
-  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_limits_m[0]");
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_max_m[0]");
   p = SupervisorParams{};
   p.soft_max_m = Vector2(0.55, 0.52);  // inside the workspace
-  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_limits_m[0]");
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.soft_max_m[0]");
+  p = SupervisorParams{};
+  p.overrun_budget_s = -1;
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.overrun_budget_s");
+  p = SupervisorParams{};
+  p.displacement_margin_m = -0.5;
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.displacement_margin_m");
+  p = SupervisorParams{};
+  p.supply_min_pa = -1;
+  EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.supply_min_pa");
+  p = SupervisorParams{};
+  p.accel_limit_mps2 = Vector2(0.5, 0.5);  // below the park acceleration: still valid, the park uses its own
+  EXPECT_TRUE(s.configure(Controller(), p).ok());
   p = SupervisorParams{};
   p.following_error_m = 0;
   EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.following_error_m");

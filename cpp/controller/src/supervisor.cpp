@@ -28,11 +28,12 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
     if (p.soft_min_m(i) == 0.0) p.soft_min_m(i) = ws(i, 0) - 0.002;
     if (p.soft_max_m(i) == 0.0) p.soft_max_m(i) = ws(i, 1) + 0.002;
     const std::string f = i == 0 ? "[0]" : "[1]";
-    if (!(p.soft_min_m(i) >= m.params().end_stop_min_m(i) && p.soft_max_m(i) <= m.params().end_stop_max_m(i) &&
-          p.soft_min_m(i) < p.soft_max_m(i)))
-      return {"supervisor.soft_limits_m" + f, "must lie inside the end stops, min < max"};
-    if (!(p.soft_min_m(i) <= ws(i, 0) && p.soft_max_m(i) >= ws(i, 1)))
-      return {"supervisor.soft_limits_m" + f, "must enclose the workspace lengths"};
+    if (!(p.soft_min_m(i) >= m.params().end_stop_min_m(i) && p.soft_min_m(i) < p.soft_max_m(i)))
+      return {"supervisor.soft_min_m" + f, "must lie inside the end stops and below soft_max_m"};
+    if (!(p.soft_max_m(i) <= m.params().end_stop_max_m(i)))
+      return {"supervisor.soft_max_m" + f, "must lie inside the end stops"};
+    if (!(p.soft_min_m(i) <= ws(i, 0))) return {"supervisor.soft_min_m" + f, "must enclose the workspace lengths"};
+    if (!(p.soft_max_m(i) >= ws(i, 1))) return {"supervisor.soft_max_m" + f, "must enclose the workspace lengths"};
     if (!(p.velocity_limit_mps(i) > 0)) return {"supervisor.velocity_limit_mps" + f, "must be positive"};
     if (!(p.accel_limit_mps2(i) > 0)) return {"supervisor.accel_limit_mps2" + f, "must be positive"};
   }
@@ -50,6 +51,16 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
     return {"supervisor.pressure_max_pa", "must be above the working limit and the supply pressure"};
   if (!positive(p.displacement_rate_max_mps)) return {"supervisor.displacement_rate_max_mps", "must be positive"};
   if (p.stuck_samples < 2) return {"supervisor.stuck_samples", "must be at least 2"};
+  if (!(std::isfinite(p.overrun_budget_s) && p.overrun_budget_s >= 0))
+    return {"supervisor.overrun_budget_s", "must be >= 0 (0: one sample period)"};
+  if (!(std::isfinite(p.displacement_margin_m) && p.displacement_margin_m >= 0))
+    return {"supervisor.displacement_margin_m", "must be >= 0"};
+  if (!(std::isfinite(p.supply_min_pa) && p.supply_min_pa > 0)) return {"supervisor.supply_min_pa", "must be positive"};
+  if (!(std::isfinite(p.stuck_valve_min) && p.stuck_valve_min >= 0 && p.stuck_valve_min < 1))
+    return {"supervisor.stuck_valve_min", "must be in [0, 1)"};
+  if (!(std::isfinite(p.pressure_min_pa) && p.pressure_min_pa < p.pressure_limit_pa))
+    return {"supervisor.pressure_min_pa", "must be below the working limit"};
+  if (!positive(p.engage_timeout_s)) return {"supervisor.engage_timeout_s", "must be positive"};
   if (p.overrun_budget_s == 0.0) p.overrun_budget_s = controller.dt_s();
   // Park accelerations: each axis may use half of the 0.3 g budget at O_k, through the largest |∂O_k/∂s_i|
   // over the workspace (so that both axes braking together stay within the bound).
@@ -100,11 +111,15 @@ int govern(double& s, double& v, double& a_out, double s_d, double v_d, double a
   if (a > amax) a = amax, acted |= 4;
   if (a < -amax) a = -amax, acted |= 4;
   if (jmax > 0) a = std::clamp(a, a_prev - jmax * dt, a_prev + jmax * dt);  // smooth starts of a park or ramp
-  double vn = v + a * dt;
-  const double up = std::min(vmax, std::sqrt(2.0 * amax * std::max(smax - s, 0.0)));
-  const double down = std::max(-vmax, -std::sqrt(2.0 * amax * std::max(s - smin, 0.0)));
-  if (vn > up) vn = up, acted |= 2;
-  if (vn < down) vn = down, acted |= 2;
+  // Velocity envelope: |v| ≤ vmax, and room to brake at amax before either limit, judged at the predicted next
+  // position so that braking starts in time. The acceleration that reaches the envelope is bounded by amax
+  // too: when braking is needed it is −amax, never a jump.
+  const double s_next = s + v * dt;
+  const double up = std::min(vmax, std::sqrt(2.0 * amax * std::max(smax - s_next, 0.0)));
+  const double down = std::max(-vmax, -std::sqrt(2.0 * amax * std::max(s_next - smin, 0.0)));
+  if (v + a * dt > up) a = std::max((up - v) / dt, -amax), acted |= 2;
+  if (v + a * dt < down) a = std::min((down - v) / dt, amax), acted |= 2;
+  const double vn = v + a * dt;
   const double sn = std::clamp(s + 0.5 * (v + vn) * dt, smin, smax);
   a_out = (vn - v) / dt;
   s = sn;
@@ -145,6 +160,8 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
         fresh |= kFaultDisplacementRange;
       if (st.initialised && std::abs(s - st.last_meas(i)) > p.displacement_rate_max_mps * dt)
         fresh |= kFaultDisplacementRate;
+      // velocity estimate: first-order filter (2 ms) of the measured differences, for bumpless parks
+      if (st.initialised) st.v_est(i) += ((s - st.last_meas(i)) / dt - st.v_est(i)) * dt / (0.002 + dt);
       const bool driving = std::abs(st.last_valve(i)) > p.stuck_valve_min;
       st.same_count[i] = (st.initialised && s == st.last_meas(i) && driving) ? st.same_count[i] + 1 : 0;
       if (st.same_count[i] >= p.stuck_samples) fresh |= kFaultDisplacementStuck;
@@ -160,12 +177,15 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     // While parking the bound is wider (the park starts from wherever the platform is, at speed).
     const double bound = rep.state == MotionState::kParking ? std::max(5.0 * p.following_error_m, 0.005)
                                                              : p.following_error_m;
-    if ((rep.state == MotionState::kEngaged || rep.state == MotionState::kParking) &&
+    if ((rep.state == MotionState::kEngaged || rep.state == MotionState::kParking ||
+         rep.state == MotionState::kEngaging) &&
         (st.ref_s - ci.s_meas).cwiseAbs().maxCoeff() > bound)
       fresh |= kFaultFollowingError;
     st.last_meas = ci.s_meas;
   }
   if (in.supervisor.last_step_duration_s > p.overrun_budget_s) fresh |= kFaultOverrun;
+  if (rep.state == MotionState::kEngaging && st.time_in_state_s > p.engage_pressure_time_s + p.engage_timeout_s)
+    fresh |= kFaultEngageTimeout;
   st.initialised = true;
   rep.faults |= fresh;
 
@@ -185,12 +205,13 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     else if (c.park && (before == MotionState::kEngaged || before == MotionState::kEngaging)) next = MotionState::kParking;
     else if (c.engage && rep.faults == 0 && (before == MotionState::kOff || before == MotionState::kParked))
       next = MotionState::kEngaging;
-    if (c.reset && (before == MotionState::kParked || before == MotionState::kOff)) rep.faults = 0;
+    if (c.reset && (before == MotionState::kParked || before == MotionState::kOff)) rep.faults = fresh;
   }
   if (next != before) {
     st.time_in_state_s = 0.0;
     if (next == MotionState::kParking && meas_ok) {
-      st.ref_s = ci.s_meas;  // the park starts where the platform is, with the reference's velocity
+      st.ref_s = ci.s_meas;  // the park starts where the platform is, at the speed it has (estimated)
+      st.ref_v = st.v_est;
       st.ref_a.setZero();
     }
     if (next == MotionState::kEngaging) {  // the ramp starts where the platform is, at rest
@@ -226,8 +247,12 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
       const double vmax = p.velocity_limit_mps(i), amax = p.accel_limit_mps2(i);
       const double room_up = std::sqrt(2.0 * amax * std::max(smax - s_d(i), 0.0));
       const double room_down = std::sqrt(2.0 * amax * std::max(s_d(i) - smin, 0.0));
+      // ...and only if its position follows from the last applied one (a step that the caller's ṡ, s̈ do
+      // not explain is not passed on)
+      const double predicted = s + v * dt;
+      const bool consistent = std::abs(s_d(i) - predicted) <= 0.5 * amax * dt * dt + 1e-7;
       const bool inside = s_d(i) >= smin && s_d(i) <= smax && std::abs(v_d(i)) <= vmax && std::abs(a_d(i)) <= amax &&
-                          v_d(i) <= room_up && -v_d(i) <= room_down;
+                          v_d(i) <= room_up && -v_d(i) <= room_down && (consistent || !st.tracking[i]);
       if (inside && st.tracking[i]) {
         s = s_d(i), v = v_d(i), a = a_d(i);
       } else {
@@ -235,11 +260,13 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
         if (acted & 1) ++rep.clamp_position[i];
         if (acted & 2) ++rep.clamp_velocity[i];
         if (acted & 4) ++rep.clamp_acceleration[i];
+        if (st.tracking[i] && !consistent) ++rep.clamp_velocity[i];  // a jump in the reference, governed
         st.tracking[i] = inside && std::abs(s - s_d(i)) < 1e-6 && std::abs(v - v_d(i)) < 1e-4;
       }
     } else if (next == MotionState::kEngaging) {
       const bool ramp = st.time_in_state_s >= p.engage_pressure_time_s;
-      govern(s, v, a, ramp ? s_d(i) : s, ramp ? v_d(i) : 0.0, ramp ? a_d(i) : 0.0, p.engage_speed_mps,
+      govern(s, v, a, ramp ? std::clamp(s_d(i), smin, smax) : s, ramp ? v_d(i) : 0.0, ramp ? a_d(i) : 0.0,
+             p.engage_speed_mps,
              sup.park_accel_mps2()(i), smin, smax, dt,
              st.ref_a(i), p.park_jerk_mps3, kSlowGovernorHz);
     } else {  // PARKING, PARKED: to the park lengths, within the park acceleration, jerk and velocity
@@ -252,7 +279,8 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
       const double hi = std::max(mp.end_stop_max_m(i) - guard, sup.park_lengths()(i));
       const double room = v > 0 ? hi - s : s - lo;
       const double needed = room > 1e-9 ? v * v / (2.0 * room) : p.accel_limit_mps2(i);
-      const double amax = std::clamp(needed * 1.2, sup.park_accel_mps2()(i), p.accel_limit_mps2(i));
+      const double amax = std::clamp(needed * 1.2, sup.park_accel_mps2()(i),
+                                     std::max(sup.park_accel_mps2()(i), p.accel_limit_mps2(i)));
       const double jmax = amax > sup.park_accel_mps2()(i) ? 0.0 : p.park_jerk_mps3;  // hard braking: no jerk limit
       govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0, std::max(p.park_velocity_mps, std::abs(v)), amax, lo, hi, dt,
              st.ref_a(i), jmax, kSlowGovernorHz);
@@ -262,8 +290,10 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     st.ref_a(i) = a;
     a_ref(i) = a;
   }
+  // The ramp hands over once it has reached the (soft-limited) reference; the ENGAGED governor then catches up
+  // with the reference's velocity within the normal limits.
   if (next == MotionState::kEngaging && st.time_in_state_s >= p.engage_pressure_time_s &&
-      (st.ref_s - s_d).cwiseAbs().maxCoeff() < 1e-4 && (st.ref_v - v_d).cwiseAbs().maxCoeff() < 5e-3) {
+      (st.ref_s - s_d.cwiseMax(p.soft_min_m).cwiseMin(p.soft_max_m)).cwiseAbs().maxCoeff() < 1e-4) {
     rep.state = MotionState::kEngaged;
     st.tracking = {{false, false}};  // the governor closes the last 0.1 mm, then hands over
   }

@@ -1,6 +1,7 @@
 #include "loadersim/sim/simulator.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace loadersim {
 namespace {
@@ -93,6 +94,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       cin.s_meas(sc.stuck_axis) = stuck_value;
     }
     if (sc.sensor_jump_at >= 0 && k >= sc.sensor_jump_at) cin.s_meas(sc.jump_axis) += sc.sensor_jump_m;
+    if (sc.sensor_nan_at >= 0 && k >= sc.sensor_nan_at) cin.s_meas(0) = std::numeric_limits<double>::quiet_NaN();
     for (int j = 0; j < 4; ++j)
       cin.p_meas(j) = quantise(x(state::kP + j) + sp.pressure_offset_pa(j) + sp.pressure_noise_pa * rng.gauss(),
                                sp.pressure_resolution_pa);

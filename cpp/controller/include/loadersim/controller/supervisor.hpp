@@ -33,6 +33,7 @@ enum Fault : std::uint32_t {
   kFaultFollowingError = 1u << 7,       // |s_ref − s| above the bound
   kFaultOverrun = 1u << 8,              // the previous step took longer than its budget
   kFaultPressureHigh = 1u << 9,         // a chamber pressure above the working limit (real over-pressure)
+  kFaultEngageTimeout = 1u << 10,       // the engage ramp did not reach the reference in time
 };
 /// Faults after which the servo loop cannot be trusted: valves to null (HOLD) instead of a park.
 constexpr std::uint32_t kFaultsLoopLost = kFaultInputNonFinite | kFaultDisplacementRange | kFaultDisplacementRate |
@@ -48,6 +49,7 @@ struct SupervisorParams {
   double park_jerk_mps3 = 60.0;               // the park (and the engage ramp) start and stop smoothly
   double engage_pressure_time_s = 0.5;        // ENGAGING, phase 1: pressure up at park
   double engage_speed_mps = 0.05;             // ENGAGING, phase 2: ramp to the first reference
+  double engage_timeout_s = 10.0;             // phase 2 longer than this: fault, park
   double following_error_m = 0.010;
   double pressure_limit_pa = 225e5;           // working limit: above the supply, just below the relief (231 bar)
   double pressure_max_pa = 260e5;             // plausible range of a reading: above it, or below
@@ -104,6 +106,7 @@ struct ServoState {
   Vector2 last_good_ref = Vector2::Zero();
   Vector2 last_meas = Vector2::Zero();
   Vector2 last_valve = Vector2::Zero();
+  Vector2 v_est = Vector2::Zero();               // measured velocity, filtered (2 ms), m/s
   std::array<int, 2> same_count{{0, 0}};
   std::array<bool, 2> tracking{{false, false}};  // the governor passes the reference through untouched
   double time_in_state_s = 0.0;

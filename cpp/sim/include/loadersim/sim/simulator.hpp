@@ -50,6 +50,7 @@ struct Scenario {
   int sensor_jump_at = -1, jump_axis = 0;    // a length reading jumps
   double sensor_jump_m = 0.05;
   int overrun_at = -1;                     // one step reports twice its budget
+  int sensor_nan_at = -1;                  // actuator 1's length reading is NaN from this sample on
 };
 
 /// What a run ends with.
