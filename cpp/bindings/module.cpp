@@ -6,7 +6,9 @@
 #include <pybind11/pybind11.h>
 #include <pybind11/stl.h>
 
+#include <algorithm>
 #include <cstdint>
+#include <limits>
 
 #include <cmath>
 #include <sstream>
@@ -461,6 +463,14 @@ PYBIND11_MODULE(_core, mod) {
              {
                py::gil_scoped_release release;
                st = simulate(sim, static_cast<int>(n), r, rd, rdd, log, &failed, sc, &summary);
+               if (st != Status::kOk && failed >= 0) {  // rows from the failed sample on were not computed
+                 const double nan = std::numeric_limits<double>::quiet_NaN();
+                 for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.valve,
+                                   log.s_ref_applied})
+                   std::fill(p + 2 * failed, p + 2 * n, nan);
+                 std::fill(log.pressure + 4 * failed, log.pressure + 4 * n, nan);
+                 for (double* p : {log.supply_power, log.roll, log.pitch}) std::fill(p + failed, p + n, nan);
+               }
              }
              py::dict out;
              out["s"] = s;

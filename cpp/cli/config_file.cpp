@@ -66,7 +66,9 @@ struct Reader {
     if (!n) return true;
     note(*n, prefix + "." + key);
     if (!n->is_integer()) return fail(*n, prefix + "." + key, "expected an integer");
-    out = static_cast<int>(n->value<std::int64_t>().value_or(0));
+    const std::int64_t v = n->value<std::int64_t>().value_or(0);
+    if (v < 0 || v > 1000000000) return fail(*n, prefix + "." + key, "must be in [0, 1e9]");
+    out = static_cast<int>(v);
     return true;
   }
   bool boolean(const toml::table& t, const char* key, const std::string& prefix, bool& out) {

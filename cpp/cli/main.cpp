@@ -155,12 +155,13 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
     std::stringstream ss(l);
     std::string f;
     while (std::getline(ss, f, ',')) names.push_back(trim(f));
+    if (l.back() == ',') names.push_back("");
     if (names == std::vector<std::string>{"t", "s1", "s4"}) ref.lengths = true;
     else if (names == std::vector<std::string>{"t", "roll", "pitch"}) ref.lengths = false;
     else return err = where(1) + "header must be 't,s1,s4' (s, m) or 't,roll,pitch' (s, rad), got '" + l + "'", false;
     break;
   }
-  if (lineno == 0 || (ref.t.empty() && in.eof() && lineno == 0)) return err = path + ": empty file", false;
+  if (lineno == 0 || in.eof()) return err = path + ":" + std::to_string(std::max(lineno, 1)) + ":1: no header line (expected 't,s1,s4' or 't,roll,pitch')", false;
   const char* names[3] = {"t", ref.lengths ? "s1" : "roll", ref.lengths ? "s4" : "pitch"};
   const double rmax = mech.params().workspace_roll_max_rad, pmax = mech.params().workspace_pitch_max_rad;
   MechanismData d;
@@ -172,6 +173,7 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
     std::stringstream ss(l);
     std::string f;
     while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+    if (l.back() == ',') fields.push_back("");  // getline drops an empty last field
     if (fields.size() != 3)
       return err = where(1) + "expected 3 columns (" + names[0] + "," + names[1] + "," + names[2] + "), got " +
                    std::to_string(fields.size()), false;
@@ -204,7 +206,7 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
     ref.a.push_back(ref.lengths ? v[1] : roll);
     ref.b.push_back(ref.lengths ? v[2] : pitch);
   }
-  if (ref.t.size() < 2) return err = path + ": needs at least 2 samples", false;
+  if (ref.t.size() < 2) return err = path + ":" + std::to_string(lineno) + ":1: needs at least 2 samples", false;
   return true;
 }
 
@@ -246,7 +248,14 @@ int main(int argc, char** argv) {
 
   // resample to the controller rate, lengths, derivatives by central differences
   const double dt = sim.controller().dt_s();
-  const int n = static_cast<int>(std::floor((ref.t.back() - ref.t.front()) / dt + 1e-9)) + 1;
+  const double span = ref.t.back() - ref.t.front();
+  const double max_span = 1800.0;  // 30 min at the controller rate: 3.6 M samples, about 0.7 GB of log
+  if (span < 2.0 * dt || span > max_span) {
+    std::cerr << reference << ": the time column spans " << span << " s; it must cover at least two controller periods ("
+              << 2.0 * dt << " s) and at most " << max_span << " s\n";
+    return 2;
+  }
+  const int n = static_cast<int>(std::floor(span / dt + 1e-9)) + 1;
   std::vector<double> s(2 * n), sd(2 * n), sdd(2 * n);
   std::size_t j = 0;
   MechanismData d;

@@ -72,6 +72,10 @@ BAD = [
     ),
     ("outside the workspace", "t,roll,pitch", [(0, 0.0, 0.0), (0.01, 0.2, 0.0)], ":3:2", "outside the workspace"),
     ("lengths not assemblable", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 3.0, 0.5)], ":3:2", "cannot be assembled"),
+    ("trailing comma", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5, "0.5,")], ":3:1", "expected 3 columns"),
+    ("shorter than two periods", "t,s1,s4", [(0, 0.5, 0.5), (0.0005, 0.5, 0.5)], "", "must cover at least two"),
+    ("absurdly long", "t,s1,s4", [(0, 0.5, 0.5), (1e12, 0.5, 0.5)], "", "at most 1800 s"),
+    ("one sample", "t,s1,s4", [(0, 0.5, 0.5)], ":2:1", "at least 2 samples"),
 ]
 
 
@@ -126,6 +130,13 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
         for key in ("points", "platform", "actuators", "workspace"):
             for k, v in m_py[key].items():
                 np.testing.assert_allclose(m_cpp[key][k], v, rtol=1e-14, atol=1e-15, err_msg=f"{key}.{k}")
+
+
+def test_empty_reference_file(exe, root, tmp_path):
+    ref = tmp_path / "empty.csv"
+    ref.write_text("# only a comment\n")
+    r = run(exe, root, ref, tmp_path / "log.csv")
+    assert r.returncode == 2 and r.stderr.startswith(f"{ref}:") and "no header line" in r.stderr
 
 
 def test_usage_and_version(exe):

@@ -321,8 +321,9 @@ double pressure_stiffness(const Plant& plant, const PlantState& x, const PlantIn
                            std::max(C.dead_volume_rod_m3 + A2 * (L - xp), 0.5 * C.dead_volume_rod_m3)};
     for (int c = 0; c < 2; ++c) {
       const double p = x(state::kP + 2 * i + c);
+      // d/dΔp of Δp/(Δp² + Δp_lam²)^¼ is Δp_lam^−½ at 0 and ½·Δp^−½ far above Δp_lam; Δp^−½ bounds both.
       const double dp = std::max(std::min(std::abs(PS - p), std::abs(p - PT)), V.laminar_drop_pa);
-      double slope = plant.valve_gain()(i) * o * 0.5 / std::sqrt(dp) + 2.0 * V.null_leakage_m3ps_pa;
+      double slope = plant.valve_gain()(i) * o / std::sqrt(dp) + 2.0 * V.null_leakage_m3ps_pa;
       if (p > P.supply.relief_pressure_pa) slope += P.supply.relief_gain_m3ps_pa;
       lam = std::max(lam, P.supply.bulk_modulus_pa / vol[c] * slope);
     }

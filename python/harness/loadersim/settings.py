@@ -143,10 +143,13 @@ def _apply(obj, table: dict, spec, prefix: str, subtables: tuple[str, ...] = ())
             raise ConfigFileError(f"{prefix}.{key}: unknown key (known: {', '.join(sorted(known))})")
     for key, attr, kind in spec:
         if key in table:
+            value = _convert(table[key], kind, f"{prefix}.{key}")
+            if kind == "i" and not 0 <= value <= 1_000_000_000:
+                raise ConfigFileError(f"{prefix}.{key}: must be in [0, 1e9], got {value}")
             try:
-                setattr(obj, attr, _convert(table[key], kind, f"{prefix}.{key}"))
-            except ValueError as e:  # a setter that refuses the value (e.g. mechanism_update)
-                raise ConfigFileError(str(e)) from None
+                setattr(obj, attr, value)
+            except (ValueError, TypeError) as e:  # a setter that refuses the value (e.g. mechanism_update)
+                raise ConfigFileError(str(e) if str(e).startswith(prefix) else f"{prefix}.{key}: {e}") from None
 
 
 def _dump(obj, spec) -> dict:

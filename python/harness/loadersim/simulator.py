@@ -34,8 +34,13 @@ class SimulationResult:
     pitch: np.ndarray  # (N,) rad
     state: np.ndarray  # (N,) motion state codes (see STATES)
     faults: np.ndarray  # (N,) latched fault word
-    status: str = "ok"
+    status: str = "ok"  # "ok", or the status the run stopped on
+    failed_at: int = -1  # the sample it stopped at (rows from there on are NaN), or −1
     events: dict = field(default_factory=dict)  # limiting counters, final state, fault word
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
 
     def state_names(self) -> list[str]:
         return [STATES[k] for k in self.state]
