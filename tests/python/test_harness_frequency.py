@@ -1,5 +1,7 @@
 """Frequency-response measurement on the nonlinear loop, and the bandwidth read from it."""
 
+import json
+
 import numpy as np
 import pytest
 
@@ -49,3 +51,25 @@ def test_arguments_are_checked():
         measure_frequency_response(cfg, 2, [1.0])
     with pytest.raises(ValueError, match="freqs_hz"):
         measure_frequency_response(cfg, 0, [-1.0])
+
+
+def test_grid_measurement_and_report(tmp_path):
+    from loadersim.harness import measure_grid, operating_poses, write_bandwidth_report
+
+    cfg = loadersim.Config.default()
+    assert len(operating_poses(cfg)) == 9
+    points = measure_grid(
+        cfg, freqs_hz=[1, 4, 8, 12, 16], payloads=(1.0,), feedforward=(False,), poses=operating_poses(cfg)[:2]
+    )
+    assert len(points) == 4  # 2 poses × 2 axes
+    assert all(np.isfinite(p.gain_db_8hz) for p in points)
+    files = write_bandwidth_report(points, tmp_path)
+    for key in ("csv", "json", "bode0", "bode1"):
+        assert files[key].exists() and files[key].stat().st_size > 0
+    assert files["bode0"].read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    rows = json.loads(files["json"].read_text())
+    assert [r["pose"] for r in rows] == [p.pose for p in points]
+    # the grid's middle point is the same measurement as a direct call at the middle pose
+    f, g, _ = measure_frequency_response(cfg, 0, [1, 4, 8, 12, 16], 0.002, (0.0, 0.0), 1.0, False)
+    middle = next(p for p in points if p.pose == "middle" and p.axis == 0)
+    assert middle.bandwidth_hz == pytest.approx(first_crossing_hz(f, g), rel=1e-9)

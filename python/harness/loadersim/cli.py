@@ -61,6 +61,26 @@ def cmd_sizing(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_bandwidth(args: argparse.Namespace) -> int:
+    """Closed-loop frequency response over the operating grid, measured on the nonlinear loop."""
+    from .harness import measure_grid, write_bandwidth_report
+    from .settings import Config
+
+    cfg = Config.from_toml(args.config) if args.config else Config.default()
+    points = measure_grid(cfg, amplitude_m=args.amplitude_mm * 1e-3, workers=args.workers, progress=True)
+    files = write_bandwidth_report(points, args.out)
+    print(f"{'pose':<12}{'payload':>8}{'axis':>6}{'ff':>5}{'-3 dB, Hz':>11}{'@8 Hz dB':>10}{'@8 Hz deg':>11}")
+    for p in points:
+        print(
+            f"{p.pose:<12}{p.payload:>8.1f}{'14'[p.axis]:>6}{('on' if p.feedforward else 'off'):>5}"
+            f"{p.bandwidth_hz:>11.2f}{p.gain_db_8hz:>10.2f}{p.phase_deg_8hz:>11.1f}"
+        )
+    fb = [p.bandwidth_hz for p in points if not p.feedforward]
+    print(f"\nfeedback alone, worst −3 dB over the grid: {min(fb):.2f} Hz (required ≥ 8)")
+    print("wrote " + ", ".join(str(f) for f in files.values()))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
@@ -72,6 +92,12 @@ def build_parser() -> argparse.ArgumentParser:
     sizing = sub.add_parser("sizing", help="print the plant sizing figures (demands, capability, frequencies)")
     sizing.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
     sizing.set_defaults(func=cmd_sizing)
+    bw = sub.add_parser("bandwidth", help="measure the closed-loop frequency response over the operating grid")
+    bw.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    bw.add_argument("--out", default="out/bandwidth", help="output folder (default: out/bandwidth)")
+    bw.add_argument("--amplitude-mm", type=float, default=1.5, help="small-signal amplitude, mm (default 1.5)")
+    bw.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
+    bw.set_defaults(func=cmd_bandwidth)
     return parser
 
 

@@ -4,5 +4,13 @@ optimisation follow.
 """
 
 from .frequency import first_crossing_hz, measure_frequency_response
+from .grid import BandwidthPoint, measure_grid, operating_poses, write_bandwidth_report
 
-__all__ = ["first_crossing_hz", "measure_frequency_response"]
+__all__ = [
+    "BandwidthPoint",
+    "first_crossing_hz",
+    "measure_frequency_response",
+    "measure_grid",
+    "operating_poses",
+    "write_bandwidth_report",
+]

@@ -41,6 +41,10 @@ def _one(
     sdd[:, axis] = -amplitude_m * w * w * np.sin(w * t)
     r = sim.run(t, s, s_ref_dot=sd, s_ref_ddot=sdd)
     final = r.state_names()[-1]
+    ev = r.events
+    governed = sum(ev["clamp_position"]) + sum(ev["clamp_velocity"]) + sum(ev["clamp_acceleration"])
+    if final == "ENGAGED" and governed:
+        final = "ENGAGED, governed"  # a supervisor limit acted: not a measurement of the servo loop alone
     tt, y = t[n_settle:], r.s[n_settle:, axis] - s0[axis]
     basis = np.column_stack([np.sin(w * tt), np.cos(w * tt), np.ones_like(tt)])
     b, c, _ = np.linalg.lstsq(basis, y, rcond=None)[0]
@@ -58,11 +62,13 @@ def measure_frequency_response(
     settle_periods: int = 4,
     measure_periods: int = 6,
     workers: int = 2,
+    strict: bool = True,
 ):
     """Gain (s/s_ref, absolute) and phase (deg) of `axis` (0: actuator 1, 1: actuator 4) at `freqs_hz` (Hz),
     measured on the nonlinear C++ loop at `pose` = (roll, pitch) rad with the payload factor (mass and inertia
-    scaled together). Returns (freqs_hz, gain, phase_deg). Raises RuntimeError if the supervisor left ENGAGED
-    (the measurement would not be of the servo loop)."""
+    scaled together). Returns (freqs_hz, gain, phase_deg). A point where the supervisor left ENGAGED or one of
+    its limits acted is not a measurement of the servo loop: with `strict` it raises RuntimeError, otherwise
+    that point's gain and phase are NaN (and `first_crossing_hz` skips it)."""
     if axis not in (0, 1):
         raise ValueError(f"axis must be 0 (actuator 1) or 1 (actuator 4), got {axis!r}")
     freqs = np.asarray(freqs_hz, dtype=float)
@@ -84,11 +90,12 @@ def measure_frequency_response(
         results = list(
             ex.map(lambda f: _one(sim, s0, axis, float(f), amplitude_m, settle_periods, measure_periods), freqs)
         )
-    for f, (_, _, final) in zip(freqs, results, strict=True):
-        if final != "ENGAGED":
-            raise RuntimeError(f"at {f:g} Hz the supervisor ended in {final}: lower the amplitude")
-    gain = np.array([g for g, _, _ in results])
-    phase = np.array([p for _, p, _ in results])
+    valid = np.array([final == "ENGAGED" for _, _, final in results])
+    if strict and not valid.all():
+        k = int(np.argmin(valid))
+        raise RuntimeError(f"at {freqs[k]:g} Hz the supervisor acted ({results[k][2]}): lower the amplitude")
+    gain = np.array([g if ok else np.nan for (g, _, _), ok in zip(results, valid, strict=True)])
+    phase = np.array([p if ok else np.nan for (_, p, _), ok in zip(results, valid, strict=True)])
     return freqs, gain, phase
 
 
@@ -97,7 +104,12 @@ def first_crossing_hz(freqs_hz, gain, dbdrop: float = -3.0) -> float:
     log-frequency and dB between the bracketing samples; inf if it never does within the data. The reference
     level is the gain at the lowest frequency."""
     f = np.asarray(freqs_hz, dtype=float)
-    g_db = 20 * np.log10(np.asarray(gain, dtype=float))
+    g = np.asarray(gain, dtype=float)
+    keep = np.isfinite(g)  # points the supervisor spoiled are left out
+    f, g = f[keep], g[keep]
+    if f.size == 0:
+        return float("nan")
+    g_db = 20 * np.log10(g)
     level = g_db[0] + dbdrop
     below = np.flatnonzero(g_db < level)
     if below.size == 0:
