@@ -349,7 +349,42 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("ki", &PidGains::ki)
       .def_readwrite("kd", &PidGains::kd)
       .def_readwrite("tau_s", &PidGains::tau_s)
-      .def_readwrite("kt", &PidGains::kt);
+      .def_readwrite("kt", &PidGains::kt)
+      .def_readwrite("u_min", &PidGains::u_min)
+      .def_readwrite("u_max", &PidGains::u_max);
+  // The C++ pid_update run over sequences, for checking the python-control model against the real code.
+  mod.def(
+      "pid_response",
+      [](const PidGains& g, const Array& r, const Array& y, double dt_s, const Array& ff) {
+        if (!g.valid()) throw py::value_error("gains: not valid (finite, kp/ki/kd/kt >= 0, tau_s > 0, u_min < u_max)");
+        if (!(std::isfinite(dt_s) && dt_s > 0)) throw py::value_error("dt_s must be positive and finite");
+        if (r.ndim() != 1 || y.ndim() != 1 || ff.ndim() != 1 || y.shape(0) != r.shape(0) ||
+            ff.shape(0) != r.shape(0))
+          throw py::value_error("r, y and ff must be 1-D arrays of the same length");
+        const py::ssize_t n = r.shape(0);
+        Array u(n), v(n);
+        const double *pr = r.data(), *py_ = y.data(), *pf = ff.data();
+        double *pu = u.mutable_data(), *pv = v.mutable_data();
+        py::ssize_t bad = -1;
+        {
+          py::gil_scoped_release release;
+          PidState st;
+          for (py::ssize_t k = 0; k < n; ++k) {
+            const PidOutput o = pid_update(g, st, pr[k], py_[k], dt_s, pf[k]);
+            if (!o.ok) {
+              bad = k;
+              break;
+            }
+            pu[k] = o.u;
+            pv[k] = o.v;
+          }
+        }
+        if (bad >= 0) throw py::value_error("sample " + std::to_string(bad) + ": non-finite input refused");
+        return py::make_tuple(u, v);
+      },
+      py::arg("gains"), py::arg("r"), py::arg("y"), py::arg("dt_s"), py::arg("ff"),
+      "Runs pid_update over r[k], y[k], ff[k] from a fresh state; returns (u, v): saturated and unsaturated "
+      "outputs.");
   py::class_<AxisGains>(mod, "AxisGains")
       .def(py::init<>())
       .def_readwrite("position", &AxisGains::position)
