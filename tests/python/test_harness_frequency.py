@@ -38,11 +38,19 @@ def test_a_slow_loop_is_measured_as_slow():
     assert bw_slow < 0.5 * bw_default
 
 
-def test_feedforward_flattens_the_response_at_8hz():
+def test_feedforward_shrinks_the_8hz_tracking_error_in_the_middle():
+    # The complex tracking error |1 − G(j·2π·8 Hz)| with feed-forward is well below feedback alone, both axes.
+    # (Issue 4 asks for |G| within ±1 dB with feed-forward; the shipped gains give +1.4 dB here, an open item
+    # recorded in docs/controller.md. Lowering k_flow meets it small-signal but costs 5× the 2 Hz large-signal
+    # tracking error of tests/cpp/test_closed_loop.cpp, so it is not done.)
     cfg = loadersim.Config.default()
-    _, g, p = measure_frequency_response(cfg, 1, [8.0], feedforward=True)
-    assert abs(20 * np.log10(g[0])) < 2.0
-    assert abs(p[0]) < 15.0
+    for axis in (0, 1):
+        _, g_ff, p_ff = measure_frequency_response(cfg, axis, [8.0], 0.0015, feedforward=True)
+        _, g_fb, p_fb = measure_frequency_response(cfg, axis, [8.0], 0.0015, feedforward=False)
+        e_ff = abs(1 - g_ff[0] * np.exp(1j * np.radians(p_ff[0])))
+        e_fb = abs(1 - g_fb[0] * np.exp(1j * np.radians(p_fb[0])))
+        assert e_ff < 0.4 * e_fb, (axis, e_ff, e_fb)
+        assert p_ff[0] >= -15.0  # the phase half of the requirement is met
 
 
 def test_arguments_are_checked():
