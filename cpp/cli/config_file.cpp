@@ -366,6 +366,37 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
   return true;
 }
 
+bool read_gains(const std::string& path, FileConfig& cfg, std::string& error) {
+  toml::table doc;
+  try {
+    doc = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    if (e.source().begin.line == 0) o << path << ": cannot read or parse: " << e.description();
+    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << e.description();
+    error = o.str();
+    return false;
+  }
+  const std::string config_path = cfg.path;
+  cfg.path = path;  // locations noted while reading point into the gain file
+  Reader r{cfg, {}};
+  bool ok = true;
+  for (auto&& [k, v] : doc) {
+    const std::string key(k.str());
+    const toml::table* t = v.as_table();
+    if (key != "controller") ok = r.fail(v, key, "a gain file holds only the [controller] section");
+    else if (!t) ok = r.fail(v, key, "expected a table");
+    else {
+      r.note(v, key);
+      ok = r.controller(*t);
+    }
+    if (!ok) break;
+  }
+  cfg.path = config_path;
+  if (!ok) error = r.error;
+  return ok;
+}
+
 bool build_simulator(const FileConfig& cfg, Simulator& sim, std::string& error) {
   auto report = [&](const ConfigError& e) {
     error = cfg.locate(e.field) + ": " + e.field + ": " + e.message;

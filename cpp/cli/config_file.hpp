@@ -27,6 +27,10 @@ struct FileConfig {
 /// `error` to one line "file:line:column: field: message".
 bool read_config(const std::string& path, FileConfig& out, std::string& error);
 
+/// Overlays a gain file (only a [controller] section, same keys as in a configuration) on `cfg`, which
+/// read_config filled. Fields it sets are located in the gain file for later error messages.
+bool read_gains(const std::string& path, FileConfig& cfg, std::string& error);
+
 /// Builds the simulator from the file's parameters (semantic checks in the C++ configure() calls). On error
 /// returns false with `error` naming file:line:column and the field.
 bool build_simulator(const FileConfig& cfg, Simulator& sim, std::string& error);

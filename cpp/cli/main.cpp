@@ -113,8 +113,9 @@ void print_config(const cli::FileConfig& c) {
 }
 
 int usage(std::ostream& os, int code) {
-  os << "usage: loadersim-controller --config FILE --reference CSV --out CSV\n"
+  os << "usage: loadersim-controller --config FILE [--gains FILE] --reference CSV --out CSV\n"
         "  --config FILE     loadersim TOML configuration (configs/default.toml shows every key)\n"
+        "  --gains FILE      gain file ([controller] section only, e.g. from the tuning harness) over the config\n"
         "  --reference CSV   header t,s1,s4 (s, m) or t,roll,pitch (s, rad); time strictly increasing\n"
         "  --out CSV         log, one row per controller sample\n"
         "  --print-config    print the parsed configuration as JSON and exit (needs --config)\n"
@@ -213,7 +214,7 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string config, reference, out;
+  std::string config, gains, reference, out;
   bool print = false;
   for (int i = 1; i < argc; ++i) {
     const std::string a = argv[i];
@@ -225,6 +226,7 @@ int main(int argc, char** argv) {
     if (a == "--help" || a == "-h") return usage(std::cout, 0);
     if (a == "--version") return std::cout << "loadersim-controller " << LOADERSIM_VERSION << "\n", 0;
     if (a == "--config" && value(config)) continue;
+    if (a == "--gains" && value(gains)) continue;
     if (a == "--reference" && value(reference)) continue;
     if (a == "--out" && value(out)) continue;
     if (a == "--print-config") {
@@ -239,6 +241,7 @@ int main(int argc, char** argv) {
   cli::FileConfig cfg;
   std::string err;
   if (!cli::read_config(config, cfg, err)) return std::cerr << err << "\n", 2;
+  if (!gains.empty() && !cli::read_gains(gains, cfg, err)) return std::cerr << err << "\n", 2;
   if (print) return print_config(cfg), 0;
   Simulator sim;
   if (!cli::build_simulator(cfg, sim, err)) return std::cerr << err << "\n", 2;

@@ -145,3 +145,75 @@ def test_usage_and_version(exe):
     )
     r = subprocess.run([str(exe)], capture_output=True, text=True)
     assert r.returncode == 2 and "usage" in r.stderr
+
+
+def test_a_gain_file_round_trips_into_the_cpp_controller(exe, root, tmp_path):
+    """Python writes a gain file; the binary's --gains and Python's with_gains read the same controller."""
+    import json
+
+    cfg = loadersim.Config.default()
+    axes = list(cfg.controller.axis)
+    axes[0].position.kp, axes[1].force_gain_per_n, axes[1].flow_ff_gain = 2.345678901234e6, 1.25e-5, 0.9
+    cfg.controller.axis = axes
+    cfg.controller.feedforward = False
+    gains = cfg.write_gains(tmp_path / "gains.toml")
+    config = root / "configs" / "default.toml"
+    r = subprocess.run(
+        [str(exe), "--config", str(config), "--gains", str(gains), "--print-config"], capture_output=True, text=True
+    )
+    assert r.returncode == 0, r.stderr
+    cpp = json.loads(r.stdout)
+    py = loadersim.Config.from_toml(config).with_gains(gains).to_dict()
+    assert cpp["controller"] == py["controller"] == cfg.to_dict()["controller"]
+    assert cpp["controller"]["actuator1"]["kp"] == 2.345678901234e6 and cpp["controller"]["feedforward"] is False
+    assert cpp["hydraulics"] == py["hydraulics"]  # the rest comes from the configuration, untouched
+    # the run uses them: a log with the gain file equals a log with the same gains written into a full config
+    ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
+    full = loadersim.Config.from_toml(config).with_gains(gains).to_toml(tmp_path / "full.toml")
+    a = subprocess.run(
+        [
+            str(exe),
+            "--config",
+            str(config),
+            "--gains",
+            str(gains),
+            "--reference",
+            str(ref),
+            "--out",
+            str(tmp_path / "a.csv"),
+        ],
+        capture_output=True,
+        text=True,
+    )
+    b = run(exe, root, ref, tmp_path / "b.csv", config=full)
+    assert a.returncode == 0 and b.returncode == 0, a.stderr + b.stderr
+    data_a = np.loadtxt(tmp_path / "a.csv", delimiter=",", comments="#", skiprows=5)
+    data_b = np.loadtxt(tmp_path / "b.csv", delimiter=",", comments="#", skiprows=5)
+    np.testing.assert_array_equal(data_a, data_b)
+    default_log = run(exe, root, ref, tmp_path / "c.csv")
+    assert default_log.returncode == 0
+    assert not np.array_equal(data_a, np.loadtxt(tmp_path / "c.csv", delimiter=",", comments="#", skiprows=5))
+
+
+@pytest.mark.parametrize(
+    ("text", "fragment"),
+    [
+        (
+            "[hydraulics.supply]\nsupply_pressure_pa = 1e7\n",
+            "hydraulics: a gain file holds only the [controller] section",
+        ),
+        ("[controller.actuator1]\nkpp = 1.0\n", "kpp"),
+        ("[controller.actuator4]\nki = 'fast'\n", "controller.actuator4.ki"),
+    ],
+)
+def test_a_bad_gain_file_is_refused_by_both_readers(exe, root, tmp_path, text, fragment):
+    gains = tmp_path / "gains.toml"
+    gains.write_text(text)
+    config = root / "configs" / "default.toml"
+    r = subprocess.run(
+        [str(exe), "--config", str(config), "--gains", str(gains), "--print-config"], capture_output=True, text=True
+    )
+    assert r.returncode == 2 and r.stderr.startswith(f"{gains}:") and fragment in r.stderr, r.stderr
+    with pytest.raises(loadersim.ConfigFileError) as e:
+        loadersim.Config.default().with_gains(gains)
+    assert str(e.value).startswith(f"{gains}:") and fragment in str(e.value), str(e.value)

@@ -279,6 +279,34 @@ class Config:
         path.write_text("# loadersim configuration, written by Config.to_toml\n" + tomli_w.dumps(self.to_dict()))
         return path
 
+    def write_gains(self, path: str | PathLike) -> Path:
+        """Writes the controller section alone: a gain file that `with_gains` and the controller binary's
+        `--gains FILE` lay over a configuration."""
+        import tomli_w
+
+        path = Path(path)
+        path.write_text(
+            "# loadersim gain file ([controller] only), written by Config.write_gains\n"
+            + tomli_w.dumps({"controller": self.to_dict()["controller"]})
+        )
+        return path
+
+    def with_gains(self, path: str | PathLike) -> Config:
+        """A copy with the gain file at `path` laid over the controller section. The file may hold only
+        [controller]; any other section, unknown key or bad value is an error naming file:line and field."""
+        doc, locate = read_toml(path)
+        other = self.copy()
+        try:
+            for key in doc:
+                if key != "controller":
+                    raise ConfigFileError(f"{key}: a gain file holds only the [controller] section")
+            other._read({"controller": doc.get("controller", {})})
+        except ConfigFileError as e:
+            fieldname = str(e).split(":", 1)[0]
+            raise ConfigFileError(f"{locate(fieldname, note_default=False)}: {e}") from None
+        other.source = f"{self.source} + gains {path}"
+        return other
+
     def copy(self) -> Config:
         """An independent copy (the parameter objects are C++ values: copied through the dict form)."""
         other = Config.from_dict(self.to_dict(), source=self.source)
