@@ -71,6 +71,7 @@ def test_grid_measurement_and_report(tmp_path):
     )
     assert len(points) == 4  # 2 poses × 2 axes
     assert all(np.isfinite(p.gain_db_8hz) for p in points)
+    assert all(p.linear_max_db_error_12hz is not None and p.linear_max_db_error_12hz < 1.0 for p in points)
     files = write_bandwidth_report(points, tmp_path)
     for key in ("csv", "json", "bode0", "bode1"):
         assert files[key].exists() and files[key].stat().st_size > 0

@@ -17,6 +17,7 @@ import numpy as np
 
 from ..settings import Config
 from .frequency import first_crossing_hz, measure_frequency_response
+from .linear import linear_model
 
 __all__ = ["BandwidthPoint", "measure_grid", "operating_poses", "write_bandwidth_report"]
 
@@ -52,6 +53,12 @@ class BandwidthPoint:
     freqs_hz: list
     gain_db: list
     phase_deg: list
+    # python-control prediction of the same response (feedback alone only; None with feed-forward, which the
+    # linear model does not include), and its worst deviation from the measurement up to 12 Hz
+    linear_gain_db: list | None = None
+    linear_phase_deg: list | None = None
+    linear_max_db_error_12hz: float | None = None
+    linear_max_deg_error_12hz: float | None = None
 
 
 def measure_grid(
@@ -75,6 +82,21 @@ def measure_grid(
         name, r, p, pl, axis, ff = job
         f, g, ph = measure_frequency_response(cfg, axis, freqs, amplitude_m, (r, p), pl, ff, workers=1, strict=False)
         g_db = 20 * np.log10(g)
+        lin = {}
+        if not ff:
+            import control as ct
+
+            c = cfg.copy()
+            c.controller.feedforward = False
+            h = ct.frequency_response(linear_model(c, (r, p), pl)[axis, axis], 2 * np.pi * f).complex.ravel()
+            lg, lp = 20 * np.log10(np.abs(h)), np.degrees(np.angle(h))
+            upto = (f <= 12.0) & np.isfinite(g_db)
+            lin = {
+                "linear_gain_db": lg.tolist(),
+                "linear_phase_deg": lp.tolist(),
+                "linear_max_db_error_12hz": float(np.max(np.abs(lg - g_db)[upto])),
+                "linear_max_deg_error_12hz": float(np.max(np.abs(lp - ph)[upto])),
+            }
         return BandwidthPoint(
             name,
             float(np.degrees(r)),
@@ -88,6 +110,7 @@ def measure_grid(
             f.tolist(),
             g_db.tolist(),
             ph.tolist(),
+            **lin,
         )
 
     out: list[BandwidthPoint] = []
@@ -122,6 +145,8 @@ def write_bandwidth_report(points: list[BandwidthPoint], out_dir: str | Path) ->
         "bandwidth_hz",
         "gain_db_8hz",
         "phase_deg_8hz",
+        "linear_max_db_error_12hz",
+        "linear_max_deg_error_12hz",
     ]
     with open(csv_path, "w", newline="") as f:
         w = csv.writer(f)
@@ -145,6 +170,9 @@ def write_bandwidth_report(points: list[BandwidthPoint], out_dir: str | Path) ->
             style = "-" if p.feedforward else "--"
             a1.semilogx(p.freqs_hz, p.gain_db, style, lw=0.8, alpha=0.7)
             a2.semilogx(p.freqs_hz, p.phase_deg, style, lw=0.8, alpha=0.7)
+            if p.linear_gain_db is not None:
+                a1.semilogx(p.freqs_hz, p.linear_gain_db, ":", color="k", lw=0.6, alpha=0.5)
+                a2.semilogx(p.freqs_hz, p.linear_phase_deg, ":", color="k", lw=0.6, alpha=0.5)
         for a in (a1, a2):
             a.axvline(8.0, color="k", lw=1.2)
             a.grid(True, which="both", alpha=0.3)
@@ -153,7 +181,8 @@ def write_bandwidth_report(points: list[BandwidthPoint], out_dir: str | Path) ->
         a2.set_ylabel("phase, deg")
         a2.set_xlabel("frequency, Hz")
         a1.set_title(
-            f"actuator {'14'[axis]}: measured on the nonlinear loop (solid: with feed-forward, dashed: feedback alone)",
+            f"actuator {'14'[axis]}: measured on the nonlinear loop (solid: with feed-forward, dashed: feedback "
+            "alone); dotted: linear prediction",
             fontsize=9,
         )
         fig.tight_layout()

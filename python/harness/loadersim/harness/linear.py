@@ -1,0 +1,147 @@
+"""Linear model of the servo loop at one operating point (pose, payload), built analytically from the parameters
+the C++ plant and controller use, as python-control systems with named signals.
+
+Plant, per actuator i, small deviations about rest at the pose (continuous time):
+    spool        ẍv = ωv²·(u − xv) − 2ζv·ωv·ẋv
+    flows        q1 = Kq1·xv − Kc·δp1,  q2 = −Kq2·xv − Kc·δp2,  Kc = 2·Kc0 (null leakage, both lands)
+                 Kq = Kv·(√Δp_in + √Δp_out)/2: the mean of the metering slopes either side of null (the land
+                 that opens differs with the sign of xv; zero lap)
+    chambers     δṗ1 = βe/V1·(q1 − A1·δṡ − C_il·(δp1 − δp2)),  δṗ2 = βe/V2·(q2 + A2·δṡ + C_il·(δp1 − δp2))
+    mechanics    M·δs̈ = δF − K·δs,  δF_i = A1·δp1 − A2·δp2 − b·δṡ_i
+                 M the actuator-space mass matrix and K = ∂F_static/∂s (central differences of the inverse
+                 dynamics at rest), both from the kinematics core; Coulomb and Stribeck friction are left out
+                 (they are what a small-signal amplitude of a few mm keeps small against the inertial force).
+Operating pressures are the C++ rest state at the pose (`Simulator.run` starts there).
+The plant is sampled with a zero-order hold at the controller period; the command computed at sample k acts
+from k + 1 (a one-sample delay); the controller is pid_model's exact discrete PID plus the inner force loop
+u = K_F·(F_d − F_m) (feedback alone: feed-forwards off, as in `measure_frequency_response(feedforward=False)`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from ..mechanism import Mechanism
+from ..settings import Config
+from ..simulator import Simulator
+from .pid_model import pid_statespace
+
+__all__ = ["linear_model", "linear_plant"]
+
+
+def _scaled(cfg: Config, payload: float) -> Config:
+    c = cfg.copy()
+    c.mechanism.platform_mass_kg *= payload
+    c.mechanism.platform_inertia_kgm2 = np.asarray(c.mechanism.platform_inertia_kgm2) * payload
+    return c
+
+
+def _rest_pressures(cfg: Config, s0: np.ndarray) -> np.ndarray:
+    sim = Simulator(cfg)
+    t = np.arange(2) * sim.dt_s
+    return sim.run(t, np.tile(s0, (2, 1)), np.zeros((2, 2)), np.zeros((2, 2))).pressure[0]
+
+
+def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
+    """Continuous-time StateSpace of the plant: inputs u (valve commands, 2), outputs s (2, deviations, m) and
+    F_m (2, hydraulic forces A1·p1 − A2·p2, deviations, N). States per actuator: xv, ẋv, p1, p2; then s, ṡ."""
+    import control as ct
+
+    c = _scaled(cfg, payload)
+    mech = Mechanism(c.mechanism)
+    s0 = mech.inverse(float(pose[0]), float(pose[1]))
+    M = mech.mass_matrix(s0)
+    h = 1e-6
+    K = np.zeros((2, 2))
+    for j in range(2):
+        d = np.zeros(2)
+        d[j] = h
+        K[:, j] = (mech.inverse_dynamics(s0 + d, [0, 0], [0, 0]) - mech.inverse_dynamics(s0 - d, [0, 0], [0, 0])) / (
+            2 * h
+        )
+    p = _rest_pressures(c, s0)
+    sup = c.hydraulics.supply
+    PS, PT, beta = sup.supply_pressure_pa, sup.tank_pressure_pa, sup.bulk_modulus_pa
+    lo, hi = np.asarray(c.mechanism.end_stop_min_m), np.asarray(c.mechanism.end_stop_max_m)
+    # layout: actuator i → xv 4i, ẋv 4i+1, p1 4i+2, p2 4i+3 ... with 2 actuators that is 0..7; s 8..9; ṡ 10..11
+    n = 12
+    A = np.zeros((n, n))
+    B = np.zeros((n, 2))
+    Cs = np.zeros((2, n))
+    Cf = np.zeros((2, n))
+    Minv = np.linalg.inv(M)
+    F_rows = np.zeros((2, n))  # δF as a function of the state
+    for i in range(2):
+        v, cy = c.hydraulics.valve[i], c.hydraulics.cylinder[i]
+        wv = 2 * np.pi * v.bandwidth_hz
+        kv = v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
+        A1 = np.pi * cy.bore_m**2 / 4
+        A2 = A1 - np.pi * cy.rod_m**2 / 4
+        p1, p2 = p[2 * i], p[2 * i + 1]
+        kq1 = kv * (np.sqrt(PS - p1) + np.sqrt(p1 - PT)) / 2
+        kq2 = kv * (np.sqrt(PS - p2) + np.sqrt(p2 - PT)) / 2
+        kc = 2 * v.null_leakage_m3ps_pa
+        cil = cy.internal_leakage_m3ps_pa
+        x = s0[i] - lo[i]
+        L = hi[i] - lo[i]
+        V1 = cy.dead_volume_cap_m3 + A1 * x
+        V2 = cy.dead_volume_rod_m3 + A2 * (L - x)
+        xv, xvd, ip1, ip2, isx, isd = 4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3, 8 + i, 10 + i
+        A[xv, xvd] = 1.0
+        A[xvd, xv] = -(wv**2)
+        A[xvd, xvd] = -2 * v.damping * wv
+        B[xvd, i] = wv**2
+        A[ip1, xv] = beta / V1 * kq1
+        A[ip1, ip1] = -beta / V1 * (kc + cil)
+        A[ip1, ip2] = beta / V1 * cil
+        A[ip1, isd] = -beta / V1 * A1
+        A[ip2, xv] = -beta / V2 * kq2
+        A[ip2, ip2] = -beta / V2 * (kc + cil)
+        A[ip2, ip1] = beta / V2 * cil
+        A[ip2, isd] = beta / V2 * A2
+        F_rows[i, ip1], F_rows[i, ip2], F_rows[i, isd] = A1, -A2, -cy.viscous_nspm
+        Cs[i, isx] = 1.0
+        Cf[i, ip1], Cf[i, ip2] = A1, -A2
+    for i in range(2):
+        A[8 + i, 10 + i] = 1.0
+    A[10:12, :] = Minv @ F_rows
+    A[10:12, 8:10] -= Minv @ K
+    C = np.vstack([Cs, Cf])
+    names = [f"{q}{a}" for a in ("1", "4") for q in ("xv", "xvdot", "pcap", "prod")] + ["s1", "s4", "sd1", "sd4"]
+    return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
+
+
+def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
+    """Discrete closed loop (dt = controller period), feedback alone: inputs r1, r4 (reference deviations, m),
+    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N), assembled with
+    `interconnect` from the ZOH-sampled plant, the one-sample command delay, the two PIDs and the force loops."""
+    import control as ct
+
+    dt = Simulator(cfg).dt_s
+    P = ct.sample_system(linear_plant(cfg, pose, payload), dt, "zoh", name="plant")
+    delay = ct.ss(
+        np.zeros((2, 2)),
+        np.eye(2),
+        np.eye(2),
+        np.zeros((2, 2)),
+        dt,
+        inputs=["uc1", "uc4"],
+        outputs=["u1", "u4"],
+        name="delay",
+    )
+    parts = [P, delay]
+    for i, a in enumerate(("1", "4")):
+        ax = cfg.controller.axis[i]
+        pid = pid_statespace(ax.position, dt)
+        pid = ct.ss(
+            pid.A, pid.B[:, :2], pid.C, pid.D[:, :2], dt, inputs=[f"r{a}", f"s{a}"], outputs=[f"Fd{a}"], name=f"pid{a}"
+        )
+        kf = ax.force_gain_per_n
+        force = ct.ss([], [], [], [[kf, -kf]], dt, inputs=[f"Fd{a}", f"Fm{a}"], outputs=[f"uc{a}"], name=f"force{a}")
+        parts += [pid, force]
+    return ct.interconnect(
+        parts,
+        inputs=["r1", "r4"],
+        outputs=["s1", "s4", "u1", "u4", "Fd1", "Fd4"],
+        name="closed_loop",
+    )
