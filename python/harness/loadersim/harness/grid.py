@@ -181,8 +181,8 @@ def write_bandwidth_report(points: list[BandwidthPoint], out_dir: str | Path) ->
         a2.set_ylabel("phase, deg")
         a2.set_xlabel("frequency, Hz")
         a1.set_title(
-            f"actuator {'14'[axis]}: measured on the nonlinear loop (solid: with feed-forward, dashed: feedback "
-            "alone); dotted: linear prediction",
+            f"actuator {'14'[axis]}: measured on the nonlinear loop, 9 poses × 3 payloads\n"
+            "solid: with feed-forward, dashed: feedback alone, dotted: linear prediction (feedback alone)",
             fontsize=9,
         )
         fig.tight_layout()
