@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 import loadersim
-from loadersim.harness import linear_model, linear_plant, measure_frequency_response
+from loadersim.harness import linear_model, linear_plant, measure_frequency_response, reference_response
 
 
 def _feedback_alone():
@@ -48,6 +48,25 @@ def test_frequency_response_agreement_up_to_12hz_in_the_middle():
         _, g, ph = measure_frequency_response(cfg, a, f, 0.0015, feedforward=False)
         np.testing.assert_array_less(np.abs(20 * np.log10(np.abs(h)) - 20 * np.log10(g)), 1.0)
         np.testing.assert_array_less(np.abs(np.degrees(np.angle(h)) - ph), 5.0)
+
+
+def test_frequency_response_agreement_with_feedforward_up_to_12hz():
+    # Both feed-forwards in the model (inputs r, ṙ, r̈ combined for a sine); same 1 dB / 5° requirement,
+    # middle and the corner with the lowest coupled mode. Measured worst 0.87 dB, 4.7°.
+    cfg = loadersim.Config.default()
+    f = np.array([1.0, 2.0, 4.0, 8.0, 12.0])
+    for pose in ((0.0, 0.0), (np.radians(6.3), np.radians(-5.3))):
+        sys = linear_model(cfg, pose, 1.0, feedforward=True)
+        assert sys.input_labels == ["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"]
+        for a in (0, 1):
+            h = reference_response(sys, a, f)
+            _, g, ph = measure_frequency_response(cfg, a, f, 0.0015, pose=pose, feedforward=True)
+            np.testing.assert_array_less(np.abs(20 * np.log10(np.abs(h)) - 20 * np.log10(g)), 1.0)
+            np.testing.assert_array_less(np.abs(np.degrees(np.angle(h)) - ph), 5.0)
+    # and the feed-forward model differs from feedback alone where it should: at 8 Hz it has far less lag
+    h_fb = reference_response(linear_model(cfg, feedforward=False), 0, [8.0])
+    h_ff = reference_response(linear_model(cfg, feedforward=True), 0, [8.0])
+    assert np.degrees(np.angle(h_fb[0])) < -60 and abs(np.degrees(np.angle(h_ff[0]))) < 15
 
 
 def test_plant_model_oil_spring_modes_match_the_textbook_formula():

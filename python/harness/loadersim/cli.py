@@ -77,11 +77,16 @@ def cmd_bandwidth(args: argparse.Namespace) -> int:
         )
     fb = [p.bandwidth_hz for p in points if not p.feedforward]
     print(f"\nfeedback alone, worst −3 dB over the grid: {min(fb):.2f} Hz (required ≥ 8)")
-    lin = [p for p in points if p.linear_max_db_error_12hz is not None]
-    if lin:
-        db = max(p.linear_max_db_error_12hz for p in lin)
-        deg = max(p.linear_max_deg_error_12hz for p in lin)
-        print(f"linear prediction vs measurement up to 12 Hz, worst: {db:.2f} dB, {deg:.1f}° (required ≤ 1 dB, 5°)")
+    for ff in (False, True):
+        lin = [p for p in points if p.feedforward == ff and p.linear_max_db_error_12hz is not None]
+        if lin:
+            db = max(p.linear_max_db_error_12hz for p in lin)
+            deg = max(p.linear_max_deg_error_12hz for p in lin)
+            ok = sum(p.linear_max_db_error_12hz <= 1 and p.linear_max_deg_error_12hz <= 5 for p in lin)
+            print(
+                f"linear prediction vs measurement up to 12 Hz, {'with feed-forward' if ff else 'feedback alone'}: "
+                f"worst {db:.2f} dB, {deg:.1f}°; {ok}/{len(lin)} points within 1 dB and 5°"
+            )
     print("wrote " + ", ".join(str(f) for f in files.values()))
     return 0
 

@@ -6,7 +6,7 @@ against the nonlinear simulation; the gain optimisation follows.
 
 from .frequency import first_crossing_hz, measure_frequency_response
 from .grid import BandwidthPoint, measure_grid, operating_poses, write_bandwidth_report
-from .linear import linear_model, linear_plant
+from .linear import linear_model, linear_plant, reference_response
 from .pid_model import initial_state, pid_statespace, pid_transfer_functions
 
 __all__ = [
@@ -20,5 +20,6 @@ __all__ = [
     "operating_poses",
     "pid_statespace",
     "pid_transfer_functions",
+    "reference_response",
     "write_bandwidth_report",
 ]

@@ -17,7 +17,7 @@ import numpy as np
 
 from ..settings import Config
 from .frequency import first_crossing_hz, measure_frequency_response
-from .linear import linear_model
+from .linear import linear_model, reference_response
 
 __all__ = ["BandwidthPoint", "measure_grid", "operating_poses", "write_bandwidth_report"]
 
@@ -53,8 +53,8 @@ class BandwidthPoint:
     freqs_hz: list
     gain_db: list
     phase_deg: list
-    # python-control prediction of the same response (feedback alone only; None with feed-forward, which the
-    # linear model does not include), and its worst deviation from the measurement up to 12 Hz
+    # python-control prediction of the same response (linear_model with the same feed-forward setting) and its
+    # worst deviation from the measurement up to 12 Hz
     linear_gain_db: list | None = None
     linear_phase_deg: list | None = None
     linear_max_db_error_12hz: float | None = None
@@ -82,21 +82,15 @@ def measure_grid(
         name, r, p, pl, axis, ff = job
         f, g, ph = measure_frequency_response(cfg, axis, freqs, amplitude_m, (r, p), pl, ff, workers=1, strict=False)
         g_db = 20 * np.log10(g)
-        lin = {}
-        if not ff:
-            import control as ct
-
-            c = cfg.copy()
-            c.controller.feedforward = False
-            h = ct.frequency_response(linear_model(c, (r, p), pl)[axis, axis], 2 * np.pi * f).complex.ravel()
-            lg, lp = 20 * np.log10(np.abs(h)), np.degrees(np.angle(h))
-            upto = (f <= 12.0) & np.isfinite(g_db)
-            lin = {
-                "linear_gain_db": lg.tolist(),
-                "linear_phase_deg": lp.tolist(),
-                "linear_max_db_error_12hz": float(np.max(np.abs(lg - g_db)[upto])),
-                "linear_max_deg_error_12hz": float(np.max(np.abs(lp - ph)[upto])),
-            }
+        h = reference_response(linear_model(cfg, (r, p), pl, feedforward=ff), axis, f)
+        lg, lp = 20 * np.log10(np.abs(h)), np.degrees(np.angle(h))
+        upto = (f <= 12.0) & np.isfinite(g_db)
+        lin = {
+            "linear_gain_db": lg.tolist(),
+            "linear_phase_deg": lp.tolist(),
+            "linear_max_db_error_12hz": float(np.max(np.abs(lg - g_db)[upto])),
+            "linear_max_deg_error_12hz": float(np.max(np.abs(lp - ph)[upto])),
+        }
         return BandwidthPoint(
             name,
             float(np.degrees(r)),
@@ -182,7 +176,7 @@ def write_bandwidth_report(points: list[BandwidthPoint], out_dir: str | Path) ->
         a2.set_xlabel("frequency, Hz")
         a1.set_title(
             f"actuator {'14'[axis]}: measured on the nonlinear loop, 9 poses × 3 payloads\n"
-            "solid: with feed-forward, dashed: feedback alone, dotted: linear prediction (feedback alone)",
+            "solid: with feed-forward, dashed: feedback alone, dotted: linear prediction",
             fontsize=9,
         )
         fig.tight_layout()

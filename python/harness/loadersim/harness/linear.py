@@ -14,7 +14,7 @@ Plant, per actuator i, small deviations about rest at the pose (continuous time)
 Operating pressures are the C++ rest state at the pose (`Simulator.run` starts there).
 The plant is sampled with a zero-order hold at the controller period; the command computed at sample k acts
 from k + 1 (a one-sample delay); the controller is pid_model's exact discrete PID plus the inner force loop
-u = K_F·(F_d − F_m) (feedback alone: feed-forwards off, as in `measure_frequency_response(feedforward=False)`).
+u = K_F·(F_d − F_m) + u_ff, with the linearised feed-forwards when asked (see `linear_model`).
 """
 
 from __future__ import annotations
@@ -26,7 +26,7 @@ from ..settings import Config
 from ..simulator import Simulator
 from .pid_model import pid_statespace
 
-__all__ = ["linear_model", "linear_plant"]
+__all__ = ["linear_model", "linear_plant", "reference_response"]
 
 
 def _scaled(cfg: Config, payload: float) -> Config:
@@ -42,24 +42,28 @@ def _rest_pressures(cfg: Config, s0: np.ndarray) -> np.ndarray:
     return sim.run(t, np.tile(s0, (2, 1)), np.zeros((2, 2)), np.zeros((2, 2))).pressure[0]
 
 
-def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
-    """Continuous-time StateSpace of the plant: inputs u (valve commands, 2), outputs s (2, deviations, m) and
-    F_m (2, hydraulic forces A1·p1 − A2·p2, deviations, N). States per actuator: xv, ẋv, p1, p2; then s, ṡ."""
-    import control as ct
-
+def _operating_point(cfg: Config, pose, payload: float):
+    """(scaled config, s0, M, K = ∂F_static/∂s, rest pressures (4)) at the pose."""
     c = _scaled(cfg, payload)
     mech = Mechanism(c.mechanism)
     s0 = mech.inverse(float(pose[0]), float(pose[1]))
     M = mech.mass_matrix(s0)
     h = 1e-6
     K = np.zeros((2, 2))
+    zero = [0.0, 0.0]
     for j in range(2):
         d = np.zeros(2)
         d[j] = h
-        K[:, j] = (mech.inverse_dynamics(s0 + d, [0, 0], [0, 0]) - mech.inverse_dynamics(s0 - d, [0, 0], [0, 0])) / (
-            2 * h
-        )
-    p = _rest_pressures(c, s0)
+        K[:, j] = (mech.inverse_dynamics(s0 + d, zero, zero) - mech.inverse_dynamics(s0 - d, zero, zero)) / (2 * h)
+    return c, s0, M, K, _rest_pressures(c, s0)
+
+
+def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
+    """Continuous-time StateSpace of the plant: inputs u (valve commands, 2), outputs s (2, deviations, m) and
+    F_m (2, hydraulic forces A1·p1 − A2·p2, deviations, N). States per actuator: xv, ẋv, p1, p2; then s, ṡ."""
+    import control as ct
+
+    c, s0, M, K, p = _operating_point(cfg, pose, payload)
     sup = c.hydraulics.supply
     PS, PT, beta = sup.supply_pressure_pa, sup.tank_pressure_pa, sup.bulk_modulus_pa
     lo, hi = np.asarray(c.mechanism.end_stop_min_m), np.asarray(c.mechanism.end_stop_max_m)
@@ -111,12 +115,18 @@ def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
     return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
 
 
-def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
-    """Discrete closed loop (dt = controller period), feedback alone: inputs r1, r4 (reference deviations, m),
-    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N), assembled with
-    `interconnect` from the ZOH-sampled plant, the one-sample command delay, the two PIDs and the force loops."""
+def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None):
+    """Discrete closed loop (dt = controller period) assembled with `interconnect` from the ZOH-sampled plant,
+    the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the linearised
+    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow (u_ff = k_flow·A1·δṡ_ref·⟨1/(Kv·√Δp)⟩, the
+    mean over both flow directions) feed-forwards. `feedforward` defaults to the configuration's switches.
+    Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s) and rdd1, rdd4 (m/s²);
+    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N)."""
     import control as ct
 
+    ctl = cfg.controller
+    ff = ctl.feedforward if feedforward is None else bool(feedforward)
+    use_id, use_flow = ff and ctl.id_feedforward, ff and ctl.flow_feedforward
     dt = Simulator(cfg).dt_s
     P = ct.sample_system(linear_plant(cfg, pose, payload), dt, "zoh", name="plant")
     delay = ct.ss(
@@ -130,18 +140,81 @@ def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
         name="delay",
     )
     parts = [P, delay]
-    for i, a in enumerate(("1", "4")):
-        ax = cfg.controller.axis[i]
-        pid = pid_statespace(ax.position, dt)
-        pid = ct.ss(
-            pid.A, pid.B[:, :2], pid.C, pid.D[:, :2], dt, inputs=[f"r{a}", f"s{a}"], outputs=[f"Fd{a}"], name=f"pid{a}"
+    if ff:
+        c, _, M, K, p = _operating_point(cfg, pose, payload)
+        sup = c.hydraulics.supply
+        kid = np.diag([ctl.axis[i].id_ff_gain if use_id else 0.0 for i in range(2)])
+        parts.append(
+            ct.ss(
+                [],
+                [],
+                [],
+                np.hstack([kid @ K, np.zeros((2, 2)), kid @ M]),
+                dt,
+                inputs=["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"],
+                outputs=["Fff1", "Fff4"],
+                name="id_ff",
+            )
         )
+        gflow = np.zeros(2)
+        for i in range(2):
+            v, cy = c.hydraulics.valve[i], c.hydraulics.cylinder[i]
+            kv = v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
+            A1 = np.pi * cy.bore_m**2 / 4
+            floor = ctl.min_valve_drop_pa
+            dp_out = max(sup.supply_pressure_pa - p[2 * i], floor)
+            dp_in = max(p[2 * i] - sup.tank_pressure_pa, floor)
+            mean_inv = 0.5 * (1 / np.sqrt(dp_out) + 1 / np.sqrt(dp_in))
+            gflow[i] = (ctl.axis[i].flow_ff_gain if use_flow else 0.0) * A1 / kv * mean_inv
+        parts.append(
+            ct.ss([], [], [], np.diag(gflow), dt, inputs=["rd1", "rd4"], outputs=["uff1", "uff4"], name="flow_ff")
+        )
+    for i, a in enumerate(("1", "4")):
+        ax = ctl.axis[i]
+        pid = pid_statespace(ax.position, dt)
+        if ff:
+            pid = ct.ss(
+                pid.A, pid.B, pid.C, pid.D, dt, inputs=[f"r{a}", f"s{a}", f"Fff{a}"], outputs=[f"Fd{a}"], name=f"pid{a}"
+            )
+        else:
+            pid = ct.ss(
+                pid.A,
+                pid.B[:, :2],
+                pid.C,
+                pid.D[:, :2],
+                dt,
+                inputs=[f"r{a}", f"s{a}"],
+                outputs=[f"Fd{a}"],
+                name=f"pid{a}",
+            )
         kf = ax.force_gain_per_n
-        force = ct.ss([], [], [], [[kf, -kf]], dt, inputs=[f"Fd{a}", f"Fm{a}"], outputs=[f"uc{a}"], name=f"force{a}")
+        if ff:
+            force = ct.ss(
+                [],
+                [],
+                [],
+                [[kf, -kf, 1.0]],
+                dt,
+                inputs=[f"Fd{a}", f"Fm{a}", f"uff{a}"],
+                outputs=[f"uc{a}"],
+                name=f"force{a}",
+            )
+        else:
+            force = ct.ss(
+                [], [], [], [[kf, -kf]], dt, inputs=[f"Fd{a}", f"Fm{a}"], outputs=[f"uc{a}"], name=f"force{a}"
+            )
         parts += [pid, force]
-    return ct.interconnect(
-        parts,
-        inputs=["r1", "r4"],
-        outputs=["s1", "s4", "u1", "u4", "Fd1", "Fd4"],
-        name="closed_loop",
-    )
+    inputs = ["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"] if ff else ["r1", "r4"]
+    return ct.interconnect(parts, inputs=inputs, outputs=["s1", "s4", "u1", "u4", "Fd1", "Fd4"], name="closed_loop")
+
+
+def reference_response(sys, axis: int, freqs_hz) -> np.ndarray:
+    """Complex s/s_ref of `axis` at freqs_hz for a sine on that axis alone, combining the r, ṙ, r̈ inputs of a
+    feed-forward model (ṙ = jω·r, r̈ = −ω²·r); for a feedback-alone model, the r → s entry."""
+    import control as ct
+
+    w = 2 * np.pi * np.asarray(freqs_hz, dtype=float)
+    h = lambda j: ct.frequency_response(sys[axis, j], w).complex.ravel()  # noqa: E731
+    if sys.ninputs == 2:
+        return h(axis)
+    return h(axis) + 1j * w * h(2 + axis) - w**2 * h(4 + axis)
