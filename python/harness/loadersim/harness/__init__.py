@@ -7,14 +7,17 @@ against the nonlinear simulation; the gain optimisation follows.
 from .frequency import first_crossing_hz, measure_frequency_response
 from .grid import BandwidthPoint, measure_grid, operating_poses, write_bandwidth_report
 from .linear import linear_model, linear_plant, reference_response
+from .margins import LoopMetrics, loop_metrics
 from .pid_model import initial_state, pid_statespace, pid_transfer_functions
 
 __all__ = [
     "BandwidthPoint",
+    "LoopMetrics",
     "first_crossing_hz",
     "initial_state",
     "linear_model",
     "linear_plant",
+    "loop_metrics",
     "measure_frequency_response",
     "measure_grid",
     "operating_poses",

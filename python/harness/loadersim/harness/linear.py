@@ -115,13 +115,18 @@ def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
     return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
 
 
-def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None):
+def linear_model(
+    cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None, loop_breaks: bool = False
+):
     """Discrete closed loop (dt = controller period) assembled with `interconnect` from the ZOH-sampled plant,
     the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the linearised
     inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow (u_ff = k_flow·A1·δṡ_ref·⟨1/(Kv·√Δp)⟩, the
     mean over both flow directions) feed-forwards. `feedforward` defaults to the configuration's switches.
     Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s) and rdd1, rdd4 (m/s²);
-    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N)."""
+    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N). With `loop_breaks`, extra
+    inputs d1, d4 (added to the valve commands) and dF1, dF4 (added to the force demands) come last: the
+    response of u_i to d_i is the input sensitivity 1/(1 + L_i) with the loop broken at that valve input and
+    every other loop closed; that of Fd_i to dF_i the same at the position loop, inner loop closed."""
     import control as ct
 
     ctl = cfg.controller
@@ -136,10 +141,17 @@ def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward
         np.zeros((2, 2)),
         dt,
         inputs=["uc1", "uc4"],
-        outputs=["u1", "u4"],
+        outputs=["ud1", "ud4"] if loop_breaks else ["u1", "u4"],
         name="delay",
     )
     parts = [P, delay]
+    if loop_breaks:
+        add = np.hstack([np.eye(2), np.eye(2)])
+        parts.append(ct.ss([], [], [], add, dt, inputs=["ud1", "ud4", "d1", "d4"], outputs=["u1", "u4"], name="d_u"))
+        parts.append(
+            ct.ss([], [], [], add, dt, inputs=["Fdp1", "Fdp4", "dF1", "dF4"], outputs=["Fd1", "Fd4"], name="d_F")
+        )
+    fd_out = "Fdp" if loop_breaks else "Fd"
     if ff:
         c, _, M, K, p = _operating_point(cfg, pose, payload)
         sup = c.hydraulics.supply
@@ -174,7 +186,14 @@ def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward
         pid = pid_statespace(ax.position, dt)
         if ff:
             pid = ct.ss(
-                pid.A, pid.B, pid.C, pid.D, dt, inputs=[f"r{a}", f"s{a}", f"Fff{a}"], outputs=[f"Fd{a}"], name=f"pid{a}"
+                pid.A,
+                pid.B,
+                pid.C,
+                pid.D,
+                dt,
+                inputs=[f"r{a}", f"s{a}", f"Fff{a}"],
+                outputs=[f"{fd_out}{a}"],
+                name=f"pid{a}",
             )
         else:
             pid = ct.ss(
@@ -184,7 +203,7 @@ def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward
                 pid.D[:, :2],
                 dt,
                 inputs=[f"r{a}", f"s{a}"],
-                outputs=[f"Fd{a}"],
+                outputs=[f"{fd_out}{a}"],
                 name=f"pid{a}",
             )
         kf = ax.force_gain_per_n
@@ -205,6 +224,8 @@ def linear_model(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward
             )
         parts += [pid, force]
     inputs = ["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"] if ff else ["r1", "r4"]
+    if loop_breaks:
+        inputs += ["d1", "d4", "dF1", "dF4"]
     return ct.interconnect(parts, inputs=inputs, outputs=["s1", "s4", "u1", "u4", "Fd1", "Fd4"], name="closed_loop")
 
 

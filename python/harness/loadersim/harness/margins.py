@@ -1,0 +1,89 @@
+"""Robustness figures of the linear closed loop at one operating point: the constraints issue 4 puts on tuning.
+
+Each loop is broken in turn with all the others closed, at the valve input of each actuator and again at the
+position loop (force demand, inner loop closed). The input sensitivity S_i = 1/(1 + L_i) is read from the
+loop-break inputs of `linear_model(loop_breaks=True)` on a dense frequency grid below the Nyquist frequency
+(the dense-grid evaluation avoids python-control 0.10.2's discrete `bandwidth`/margin pitfalls), and
+
+    Ms  = max |S_i|                   PM = 180° + ∠L_i at the first |L_i| = 1 crossing
+    GM  = 1/|L_i| where ∠L_i = −180° and |L_i| < 1 (the smallest gain-increase margin; inf if none)
+    peak |T| = max |s_i/r_i|           ζ_min over the closed-loop poles, z → s = ln z / T
+(feedback alone, as the margins are a property of the feedback loop).
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..settings import Config
+from ..simulator import Simulator
+from .linear import linear_model
+
+__all__ = ["LoopMetrics", "loop_metrics"]
+
+
+@dataclass
+class LoopMetrics:
+    pm_deg: list  # per break point: valve 1, valve 4, position 1, position 4
+    gm_db: list
+    ms: list
+    peak_t: float  # max over both axes of |s_i / r_i|
+    zeta_min: float  # smallest damping ratio of the closed-loop poles (z = 0 and |s| < 0.1 rad/s left out)
+
+    def meets(self, pm_deg=45.0, gm_db=6.0, ms=1.7, peak_t=1.4, zeta=0.15) -> bool:
+        return (
+            min(self.pm_deg) >= pm_deg
+            and min(self.gm_db) >= gm_db
+            and max(self.ms) <= ms
+            and self.peak_t <= peak_t
+            and self.zeta_min >= zeta
+        )
+
+
+def _margins(L: np.ndarray) -> tuple[float, float]:
+    mag, ph = np.abs(L), np.unwrap(np.angle(L))
+    pm = np.inf
+    cross = np.flatnonzero((mag[:-1] >= 1) & (mag[1:] < 1))
+    if cross.size:
+        k = cross[0]
+        t = (mag[k] - 1) / (mag[k] - mag[k + 1])
+        pm = 180.0 + np.degrees(ph[k] + t * (ph[k + 1] - ph[k]))
+        pm = (pm + 180.0) % 360.0 - 180.0
+    gm = np.inf
+    wrapped = (ph + np.pi) % (2 * np.pi) - np.pi  # phase crossover: ∠L passes −180°
+    flips = np.flatnonzero((np.sign(wrapped[:-1]) != np.sign(wrapped[1:])) & (np.abs(wrapped[:-1]) > np.pi / 2))
+    for k in flips:  # gain-increase margin: only crossings below |L| = 1 (a conditionally stable loop's
+        m = 0.5 * (mag[k] + mag[k + 1])  # low-frequency crossings at |L| ≫ 1 are gain-reduction margins)
+        if m < 1.0:
+            gm = min(gm, -20 * np.log10(m))
+    return float(pm), float(gm)
+
+
+def loop_metrics(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, n_freqs: int = 600) -> LoopMetrics:
+    import control as ct
+
+    dt = Simulator(cfg).dt_s
+    sys = linear_model(cfg, pose, payload, feedforward=False, loop_breaks=True)
+    w = np.logspace(np.log10(2 * np.pi * 0.1), np.log10(0.98 * np.pi / dt), n_freqs)
+    names = sys.input_labels
+    outs = sys.output_labels
+    pm, gm, ms = [], [], []
+    for out, inp in (("u1", "d1"), ("u4", "d4"), ("Fd1", "dF1"), ("Fd4", "dF4")):
+        S = ct.frequency_response(sys[outs.index(out), names.index(inp)], w).complex.ravel()
+        L = 1.0 / S - 1.0
+        p, g = _margins(L)
+        pm.append(p)
+        gm.append(g)
+        ms.append(float(np.max(np.abs(S))))
+    peak_t = max(
+        float(np.max(np.abs(ct.frequency_response(sys[outs.index(f"s{a}"), names.index(f"r{a}")], w).complex)))
+        for a in ("1", "4")
+    )
+    z = ct.poles(sys).astype(complex)
+    z = z[np.abs(z) > 1e-9]  # poles at z = 0 (the delays) are dead-beat: not a mode with a damping ratio
+    s = np.log(z) / dt
+    keep = np.abs(s) > 0.1
+    zeta = float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
+    return LoopMetrics(pm, gm, ms, peak_t, zeta)
