@@ -313,6 +313,20 @@ struct Reader {
   }
 };
 
+// Parses `path`; on failure one line "file[:line:column]: …" in `error`.
+bool parse(const std::string& path, toml::table& doc, std::string& error) {
+  try {  // this toml++ build reports parse errors as exceptions (non-real-time code: fine)
+    doc = toml::parse_file(path);
+  } catch (const toml::parse_error& e) {
+    std::ostringstream o;
+    if (e.source().begin.line == 0) o << path << ": cannot read or parse: " << e.description();
+    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << e.description();
+    error = o.str();
+    return false;
+  }
+  return true;
+}
+
 }  // namespace
 
 std::string FileConfig::locate(const std::string& field) const {
@@ -331,15 +345,7 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
   out = FileConfig{};
   out.path = path;
   toml::table doc;
-  try {  // this toml++ build reports parse errors as exceptions (non-real-time code: fine)
-    doc = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    if (e.source().begin.line == 0) o << path << ": cannot read or parse: " << e.description();
-    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << e.description();
-    error = o.str();
-    return false;
-  }
+  if (!parse(path, doc, error)) return false;
   Reader r{out, {}};
   for (auto&& [k, v] : doc) {
     const std::string key(k.str());
@@ -368,15 +374,7 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
 
 bool read_gains(const std::string& path, FileConfig& cfg, std::string& error) {
   toml::table doc;
-  try {
-    doc = toml::parse_file(path);
-  } catch (const toml::parse_error& e) {
-    std::ostringstream o;
-    if (e.source().begin.line == 0) o << path << ": cannot read or parse: " << e.description();
-    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << e.description();
-    error = o.str();
-    return false;
-  }
+  if (!parse(path, doc, error)) return false;
   const std::string config_path = cfg.path;
   cfg.path = path;  // locations noted while reading point into the gain file
   Reader r{cfg, {}};

@@ -307,6 +307,16 @@ class Config:
         other.source = f"{self.source} + gains {path}"
         return other
 
+    def with_payload(self, factor: float) -> Config:
+        """A copy with the platform's mass and inertia scaled together by `factor` (mass centre unchanged): the
+        payload cases of the operating grid (0.8 / 1 / 1.2)."""
+        if not (np.isfinite(factor) and factor > 0):
+            raise ValueError(f"payload factor must be positive, got {factor!r}")
+        other = self.copy()
+        other.mechanism.platform_mass_kg *= factor
+        other.mechanism.platform_inertia_kgm2 = np.asarray(other.mechanism.platform_inertia_kgm2) * factor
+        return other
+
     def copy(self) -> Config:
         """An independent copy (the parameter objects are C++ values: copied through the dict form)."""
         other = Config.from_dict(self.to_dict(), source=self.source)

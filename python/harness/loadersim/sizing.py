@@ -46,13 +46,18 @@ def _areas(cfg: Config, i: int) -> tuple[float, float]:
     return a1, a1 - np.pi / 4 * c.rod_m**2
 
 
+def _valve_gain(cfg: Config, i: int) -> float:
+    """Kv = QN/√ΔpN of valve i, m³/(s·√Pa), per metering land (the C++ plant's valve_gain)."""
+    v = cfg.hydraulics.valve[i]
+    return v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
+
+
 def capability(cfg: Config, i: int, force: np.ndarray, s_dot: np.ndarray) -> np.ndarray:
     """Force actuator i can give in the direction of `force` at velocity `s_dot`, valve fully open that way:
     the supply pressure less the drop its flow needs on each land (Q = Kv·√Δp). Where the motion opposes the
     force (the load drives the piston) the stall force is taken, a lower bound."""
     a1, a2 = _areas(cfg, i)
-    v = cfg.hydraulics.valve[i]
-    kv = v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
+    kv = _valve_gain(cfg, i)
     ps, pt = cfg.hydraulics.supply.supply_pressure_pa, cfg.hydraulics.supply.tank_pressure_pa
     push = np.where(
         s_dot >= 0, a1 * (ps - (a1 * s_dot / kv) ** 2) - a2 * (pt + (a2 * s_dot / kv) ** 2), a1 * ps - a2 * pt
@@ -79,9 +84,7 @@ def lowest_coupled_mode(cfg: Config, grid: int = 21, payloads=(0.8, 1.0, 1.2)) -
     Returns (f_hz, roll_rad, pitch_rad, payload)."""
     best = (np.inf, 0.0, 0.0, 1.0)
     for pl in payloads:
-        c = cfg.copy()
-        c.mechanism.platform_mass_kg *= pl
-        c.mechanism.platform_inertia_kgm2 = np.asarray(c.mechanism.platform_inertia_kgm2) * pl
+        c = cfg.with_payload(pl)
         m = _mechanism(c)
         rmax, pmax = m.workspace
         r, p = np.meshgrid(np.linspace(-rmax, rmax, grid), np.linspace(-pmax, pmax, grid))

@@ -76,12 +76,10 @@ def measure_frequency_response(
         raise ValueError("freqs_hz must be a non-empty 1-D array of positive frequencies")
     if not (np.isfinite(amplitude_m) and amplitude_m > 0):
         raise ValueError(f"amplitude_m must be positive, got {amplitude_m!r}")
-    c = cfg.copy()
+    c = cfg.with_payload(payload)
     c.controller.feedforward = bool(feedforward)
     c.sensors.displacement_noise_m = 0.0
     c.sensors.pressure_noise_pa = 0.0
-    c.mechanism.platform_mass_kg *= payload
-    c.mechanism.platform_inertia_kgm2 = np.asarray(c.mechanism.platform_inertia_kgm2) * payload
     sim = Simulator(c)
     from ..mechanism import Mechanism
 

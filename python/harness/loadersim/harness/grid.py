@@ -15,7 +15,9 @@ from pathlib import Path
 
 import numpy as np
 
+from ..mechanism import Mechanism
 from ..settings import Config
+from ..workspace import workspace_poses
 from .frequency import first_crossing_hz, measure_frequency_response
 from .linear import linear_model, reference_response
 
@@ -25,18 +27,8 @@ DEFAULT_FREQS_HZ = (0.5, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 17, 20)
 
 
 def operating_poses(cfg: Config) -> list[tuple[str, float, float]]:
-    r, p = cfg.mechanism.workspace_roll_max_rad, cfg.mechanism.workspace_pitch_max_rad
-    return [
-        ("middle", 0.0, 0.0),
-        ("corner ++", r, p),
-        ("corner +-", r, -p),
-        ("corner -+", -r, p),
-        ("corner --", -r, -p),
-        ("edge roll+", r, 0.0),
-        ("edge roll-", -r, 0.0),
-        ("edge pitch+", 0.0, p),
-        ("edge pitch-", 0.0, -p),
-    ]
+    """(name, roll, pitch) in rad: the 9 poses of the grid (the workspace table's poses)."""
+    return workspace_poses(Mechanism(cfg.mechanism))
 
 
 @dataclass

@@ -24,16 +24,10 @@ import numpy as np
 from ..mechanism import Mechanism
 from ..settings import Config
 from ..simulator import Simulator
+from ..sizing import _areas, _valve_gain
 from .pid_model import pid_statespace
 
 __all__ = ["linear_model", "linear_plant", "reference_response"]
-
-
-def _scaled(cfg: Config, payload: float) -> Config:
-    c = cfg.copy()
-    c.mechanism.platform_mass_kg *= payload
-    c.mechanism.platform_inertia_kgm2 = np.asarray(c.mechanism.platform_inertia_kgm2) * payload
-    return c
 
 
 def _rest_pressures(cfg: Config, s0: np.ndarray) -> np.ndarray:
@@ -44,7 +38,7 @@ def _rest_pressures(cfg: Config, s0: np.ndarray) -> np.ndarray:
 
 def _operating_point(cfg: Config, pose, payload: float):
     """(scaled config, s0, M, K = ∂F_static/∂s, rest pressures (4)) at the pose."""
-    c = _scaled(cfg, payload)
+    c = cfg.with_payload(payload)
     mech = Mechanism(c.mechanism)
     s0 = mech.inverse(float(pose[0]), float(pose[1]))
     M = mech.mass_matrix(s0)
@@ -61,9 +55,13 @@ def _operating_point(cfg: Config, pose, payload: float):
 def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
     """Continuous-time StateSpace of the plant: inputs u (valve commands, 2), outputs s (2, deviations, m) and
     F_m (2, hydraulic forces A1·p1 − A2·p2, deviations, N). States per actuator: xv, ẋv, p1, p2; then s, ṡ."""
+    return _plant_at(_operating_point(cfg, pose, payload))
+
+
+def _plant_at(op):
     import control as ct
 
-    c, s0, M, K, p = _operating_point(cfg, pose, payload)
+    c, s0, M, K, p = op
     sup = c.hydraulics.supply
     PS, PT, beta = sup.supply_pressure_pa, sup.tank_pressure_pa, sup.bulk_modulus_pa
     lo, hi = np.asarray(c.mechanism.end_stop_min_m), np.asarray(c.mechanism.end_stop_max_m)
@@ -78,9 +76,8 @@ def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
     for i in range(2):
         v, cy = c.hydraulics.valve[i], c.hydraulics.cylinder[i]
         wv = 2 * np.pi * v.bandwidth_hz
-        kv = v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
-        A1 = np.pi * cy.bore_m**2 / 4
-        A2 = A1 - np.pi * cy.rod_m**2 / 4
+        kv = _valve_gain(c, i)
+        A1, A2 = _areas(c, i)
         p1, p2 = p[2 * i], p[2 * i + 1]
         kq1 = kv * (np.sqrt(PS - p1) + np.sqrt(p1 - PT)) / 2
         kq2 = kv * (np.sqrt(PS - p2) + np.sqrt(p2 - PT)) / 2
@@ -133,7 +130,8 @@ def linear_model(
     ff = ctl.feedforward if feedforward is None else bool(feedforward)
     use_id, use_flow = ff and ctl.id_feedforward, ff and ctl.flow_feedforward
     dt = Simulator(cfg).dt_s
-    P = ct.sample_system(linear_plant(cfg, pose, payload), dt, "zoh", name="plant")
+    op = _operating_point(cfg, pose, payload)
+    P = ct.sample_system(_plant_at(op), dt, "zoh", name="plant")
     delay = ct.ss(
         np.zeros((2, 2)),
         np.eye(2),
@@ -153,7 +151,7 @@ def linear_model(
         )
     fd_out = "Fdp" if loop_breaks else "Fd"
     if ff:
-        c, _, M, K, p = _operating_point(cfg, pose, payload)
+        c, _, M, K, p = op
         sup = c.hydraulics.supply
         kid = np.diag([ctl.axis[i].id_ff_gain if use_id else 0.0 for i in range(2)])
         parts.append(
@@ -170,9 +168,8 @@ def linear_model(
         )
         gflow = np.zeros(2)
         for i in range(2):
-            v, cy = c.hydraulics.valve[i], c.hydraulics.cylinder[i]
-            kv = v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
-            A1 = np.pi * cy.bore_m**2 / 4
+            kv = _valve_gain(c, i)
+            A1 = _areas(c, i)[0]
             floor = ctl.min_valve_drop_pa
             dp_out = max(sup.supply_pressure_pa - p[2 * i], floor)
             dp_in = max(p[2 * i] - sup.tank_pressure_pa, floor)
