@@ -87,46 +87,12 @@ def cmd_bandwidth(args: argparse.Namespace) -> int:
                 f"linear prediction vs measurement up to 12 Hz, {'with feed-forward' if ff else 'feedback alone'}: "
                 f"worst {db:.2f} dB, {deg:.1f}°; {ok}/{len(lin)} points within 1 dB and 5°"
             )
-    files["margins"] = _write_margins(cfg, args.out)
+    from .harness.margins import write_margins_report
+
+    files["margins"], worst = write_margins_report(cfg, args.out)
+    print(worst)
     print("wrote " + ", ".join(str(f) for f in files.values()))
     return 0
-
-
-def _write_margins(cfg, out_dir):
-    """Loop-break margins, Ms, peak |T| and ζ_min of the linear loop (feedback alone) over poses × payloads."""
-    import csv
-    from pathlib import Path
-
-    from .harness import loop_metrics, operating_poses
-
-    path = Path(out_dir) / "margins.csv"
-    breaks = ("valve1", "valve4", "position1", "position4")
-    rows = []
-    for name, r, p in operating_poses(cfg):
-        for pl in (0.8, 1.0, 1.2):
-            m = loop_metrics(cfg, (r, p), pl)
-            rows.append([name, pl, *m.pm_deg, *m.gm_db, *m.ms, m.peak_t, m.zeta_min, m.meets()])
-    with open(path, "w", newline="") as f:
-        w = csv.writer(f)
-        w.writerow(
-            ["pose", "payload"]
-            + [f"pm_deg_{b}" for b in breaks]
-            + [f"gm_db_{b}" for b in breaks]
-            + [f"ms_{b}" for b in breaks]
-            + ["peak_t", "zeta_min", "meets_issue4_constraints"]
-        )
-        w.writerows(rows)
-    pm = min(min(r[2:6]) for r in rows)
-    gm = min(min(r[6:10]) for r in rows)
-    ms = max(max(r[10:14]) for r in rows)
-    pt = max(r[14] for r in rows)
-    zt = min(r[15] for r in rows)
-    ok = sum(r[16] for r in rows)
-    print(
-        f"linear loop, worst over the grid: PM {pm:.1f}° (≥ 45), GM {gm:.1f} dB (≥ 6), Ms {ms:.2f} (≤ 1.7), "
-        f"peak |T| {pt:.2f} (≤ 1.4), ζ_min {zt:.3f} (≥ 0.15); {ok}/{len(rows)} points meet all"
-    )
-    return path
 
 
 def build_parser() -> argparse.ArgumentParser:

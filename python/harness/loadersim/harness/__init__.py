@@ -7,7 +7,7 @@ against the nonlinear simulation; the gain optimisation follows.
 from .frequency import first_crossing_hz, measure_frequency_response
 from .grid import BandwidthPoint, measure_grid, operating_poses, write_bandwidth_report
 from .linear import linear_model, linear_plant, reference_response
-from .margins import LoopMetrics, loop_metrics
+from .margins import LoopMetrics, loop_metrics, write_margins_report
 from .pid_model import initial_state, pid_statespace, pid_transfer_functions
 
 __all__ = [
@@ -25,4 +25,5 @@ __all__ = [
     "pid_transfer_functions",
     "reference_response",
     "write_bandwidth_report",
+    "write_margins_report",
 ]

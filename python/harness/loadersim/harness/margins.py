@@ -14,6 +14,7 @@ loop-break inputs of `linear_model(loop_breaks=True)` on a dense frequency grid 
 from __future__ import annotations
 
 from dataclasses import dataclass
+from pathlib import Path
 
 import numpy as np
 
@@ -21,7 +22,7 @@ from ..settings import Config
 from ..simulator import Simulator
 from .linear import linear_model
 
-__all__ = ["LoopMetrics", "loop_metrics"]
+__all__ = ["LoopMetrics", "loop_metrics", "write_margins_report"]
 
 
 @dataclass
@@ -87,3 +88,40 @@ def loop_metrics(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, n_freqs: in
     keep = np.abs(s) > 0.1
     zeta = float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
     return LoopMetrics(pm, gm, ms, peak_t, zeta)
+
+
+def write_margins_report(cfg: Config, out_dir) -> tuple[Path, str]:
+    """Loop-break margins, Ms, peak |T| and ζ_min of the linear loop (feedback alone) over the grid's poses ×
+    payloads, to out_dir/margins.csv; returns the path and a one-line summary of the worst figures."""
+    import csv
+
+    from .grid import operating_poses
+
+    path = Path(out_dir) / "margins.csv"
+    breaks = ("valve1", "valve4", "position1", "position4")
+    rows = []
+    for name, r, p in operating_poses(cfg):
+        for pl in (0.8, 1.0, 1.2):
+            m = loop_metrics(cfg, (r, p), pl)
+            rows.append([name, pl, *m.pm_deg, *m.gm_db, *m.ms, m.peak_t, m.zeta_min, m.meets()])
+    with open(path, "w", newline="") as f:
+        w = csv.writer(f)
+        w.writerow(
+            ["pose", "payload"]
+            + [f"pm_deg_{b}" for b in breaks]
+            + [f"gm_db_{b}" for b in breaks]
+            + [f"ms_{b}" for b in breaks]
+            + ["peak_t", "zeta_min", "meets_issue4_constraints"]
+        )
+        w.writerows(rows)
+    pm = min(min(r[2:6]) for r in rows)
+    gm = min(min(r[6:10]) for r in rows)
+    ms = max(max(r[10:14]) for r in rows)
+    pt = max(r[14] for r in rows)
+    zt = min(r[15] for r in rows)
+    ok = sum(r[16] for r in rows)
+    summary = (
+        f"linear loop, worst over the grid: PM {pm:.1f}° (≥ 45), GM {gm:.1f} dB (≥ 6), Ms {ms:.2f} (≤ 1.7), "
+        f"peak |T| {pt:.2f} (≤ 1.4), ζ_min {zt:.3f} (≥ 0.15); {ok}/{len(rows)} points meet all"
+    )
+    return path, summary
