@@ -106,20 +106,30 @@ TEST(ClosedLoop, FollowsASmallStepInBothAxes) {
 }
 
 TEST(ClosedLoop, FollowsA2HzSineAndTheFeedForwardsReduceTheError) {
+  // With the feed-forwards (the operating mode): 20 / 15 mm at 2 Hz, within 2 % of the reference RMS. The
+  // comparison with feedback alone is made at 5 / 3.75 mm: at 20 mm feedback alone lags by ≈ 6 mm, Kp·e then
+  // asks more than the force-demand limit (0.9 × stall), the integrator is clamped, and the supervisor parks on
+  // the 10 mm following error (docs/controller.md).
   const int n = 4000;  // 2 s
-  const double a1 = 0.02, a4 = 0.015;
   const Simulator with_ff = make_sim(true), without_ff = make_sim(false);
-  const Reference r = sine(n, with_ff.controller().dt_s(), 2.0, a1, a4);
+  const double a1 = 0.02, a4 = 0.015;
+  const Reference big = sine(n, with_ff.controller().dt_s(), 2.0, a1, a4);
+  const std::vector<double> s_big = run(with_ff, big, n);
+  const double e1_big = rms_error(s_big, big, 0, n / 2, n), e4_big = rms_error(s_big, big, 1, n / 2, n);
+  EXPECT_LT(e1_big, 0.02 * a1 / std::sqrt(2.0));
+  EXPECT_LT(e4_big, 0.02 * a4 / std::sqrt(2.0));
+  const double b1 = 0.005, b4 = 0.00375;
+  const Reference r = sine(n, with_ff.controller().dt_s(), 2.0, b1, b4);
   const std::vector<double> s_ff = run(with_ff, r, n), s_fb = run(without_ff, r, n);
   const double e1_ff = rms_error(s_ff, r, 0, n / 2, n), e4_ff = rms_error(s_ff, r, 1, n / 2, n);
   const double e1_fb = rms_error(s_fb, r, 0, n / 2, n), e4_fb = rms_error(s_fb, r, 1, n / 2, n);
-  std::printf("2 Hz sine rms error: with feed-forward %.3f / %.3f mm, feedback alone %.3f / %.3f mm\n", 1e3 * e1_ff,
-              1e3 * e4_ff, 1e3 * e1_fb, 1e3 * e4_fb);
-  EXPECT_LT(e1_ff, 0.02 * a1 / std::sqrt(2.0));  // within 2 % of the reference RMS
-  EXPECT_LT(e4_ff, 0.02 * a4 / std::sqrt(2.0));
+  std::printf("2 Hz sine rms error: 20/15 mm with feed-forward %.3f / %.3f mm; 5/3.75 mm with feed-forward %.3f / "
+              "%.3f mm, feedback alone %.3f / %.3f mm\n",
+              1e3 * e1_big, 1e3 * e4_big, 1e3 * e1_ff, 1e3 * e4_ff, 1e3 * e1_fb, 1e3 * e4_fb);
   EXPECT_LT(e1_ff, 0.5 * e1_fb);
   EXPECT_LT(e4_ff, 0.5 * e4_fb);
-  EXPECT_LT(e1_fb, 0.5 * a1 / std::sqrt(2.0));  // feedback alone still follows, if with lag
+  EXPECT_LT(e1_fb, 0.5 * b1 / std::sqrt(2.0));  // feedback alone still follows, if with lag
+  EXPECT_LT(e4_fb, 0.5 * b4 / std::sqrt(2.0));
 }
 
 TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoupledRun) {

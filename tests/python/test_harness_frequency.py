@@ -40,9 +40,7 @@ def test_a_slow_loop_is_measured_as_slow():
 
 def test_feedforward_shrinks_the_8hz_tracking_error_in_the_middle():
     # The complex tracking error |1 − G(j·2π·8 Hz)| with feed-forward is well below feedback alone, both axes.
-    # (Issue 4 asks for |G| within ±1 dB with feed-forward; the shipped gains give +1.4 dB here, an open item
-    # recorded in docs/controller.md. Lowering k_flow meets it small-signal but costs 5× the 2 Hz large-signal
-    # tracking error of tests/cpp/test_closed_loop.cpp, so it is not done.)
+    # (The ±1 dB / 15° requirement itself is checked at the middle pose in test_tuning.py.)
     cfg = loadersim.Config.default()
     for axis in (0, 1):
         _, g_ff, p_ff = measure_frequency_response(cfg, axis, [8.0], 0.0015, feedforward=True)

@@ -25,7 +25,7 @@ def test_time_domain_agreement_at_small_amplitude():
     # 1.5 mm and −1 mm minimum-jerk steps (50 ms), one per axis at different times, so the coupling shows.
     # Tolerance 0.15 mm (8 % of the 1.8 mm peak): the linear model leaves out Coulomb/Stribeck friction
     # (150–200 N, a few % of the loop's force at this amplitude) and averages the metering slope across the
-    # valve null; measured 0.09 / 0.08 mm.
+    # valve null; measured 0.10 / 0.07 mm with the tuned gains.
     c = _feedback_alone()
     sim = loadersim.Simulator(c)
     t = np.arange(1200) * sim.dt_s
@@ -52,7 +52,7 @@ def test_frequency_response_agreement_up_to_12hz_in_the_middle():
 
 def test_frequency_response_agreement_with_feedforward_up_to_12hz():
     # Both feed-forwards in the model (inputs r, ṙ, r̈ combined for a sine); same 1 dB / 5° requirement,
-    # middle and the corner with the lowest coupled mode. Measured worst 0.87 dB, 4.7°.
+    # middle and the corner with the lowest coupled mode.
     cfg = loadersim.Config.default()
     f = np.array([1.0, 2.0, 4.0, 8.0, 12.0])
     for pose in ((0.0, 0.0), (np.radians(6.3), np.radians(-5.3))):

@@ -8,20 +8,26 @@ namespace loadersim {
 
 ControllerParams ControllerParams::defaults() {
   ControllerParams p;
-  // Hand-set for the default plant (docs/controller.md): an outer loop placed at ≈ 14 Hz on the nominal
-  // diagonal mass (PI, no D: the force loop supplies the damping), a force loop crossing over at ≈ 40 Hz
-  // (K_F·∂F/∂u ≈ 250 rad/s with ∂F/∂u ≈ βe·(A1·Kq1/V1 + A2·Kq2/V2) ≈ 2.4e7 N/s at mid-stroke), below the
-  // valve's 120 Hz and the one-sample delay. The tuning harness replaces them.
-  const double mass[2] = {500.0, 800.0};
-  const double w = 2.0 * 3.141592653589793 * 14.0;
+  // Tuned on the default plant by `loadersim tune` (python/harness/loadersim/harness/tuning.py): the worst-case
+  // linear bandwidth over 9 poses × payload 0.8/1/1.2 × βe 0.7/1.0/1.4 GPa, with PM ≥ 45°, GM ≥ 6 dB, Ms ≤ 1.7
+  // at the valve and position loop breaks, peak |T| ≤ 1.4 and ζ ≥ 0.15 at every point. docs/controller.md has
+  // the figures; configs/default.toml carries the same numbers (tests/python/test_simulator.py checks it).
+  struct Tuned {
+    double kp, ki, kd, tau_s, force_gain_per_n, flow_ff_gain, id_ff_gain;
+  };
+  constexpr Tuned tuned[2] = {
+      {6796893.600491835, 121094112.49988505, 86.43176495515044, 0.01, 5.282827569799702e-06, 0.95, 1.0},
+      {8081677.000406938, 64878629.665343046, 99.04184830247085, 0.007791646215821996, 4.696579099048643e-06, 0.95, 1.0}};
   for (int i = 0; i < 2; ++i) {
     AxisGains& a = p.axis[i];
-    a.position.kp = mass[i] * w * w;
-    a.position.ki = a.position.kp * w / 8.0;
-    a.position.kd = 0.0;
-    a.position.tau_s = 1.0 / (2.0 * 3.141592653589793 * 150.0);
-    a.position.kt = w;
-    a.force_gain_per_n = 1.0e-5;
+    a.position.kp = tuned[i].kp;
+    a.position.ki = tuned[i].ki;
+    a.position.kd = tuned[i].kd;
+    a.position.tau_s = tuned[i].tau_s;
+    a.position.kt = 2.0 * 3.141592653589793 * 14.0;  // back-calculation, 1/s (acts only when F_d clips)
+    a.force_gain_per_n = tuned[i].force_gain_per_n;
+    a.flow_ff_gain = tuned[i].flow_ff_gain;
+    a.id_ff_gain = tuned[i].id_ff_gain;
   }
   return p;
 }
@@ -97,9 +103,16 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
     const double f_meas = A1 * p1 - A2 * p2;
     double u_ff = 0.0;
     if (p.feedforward && p.flow_feedforward) {
+      // Both lands meter: the cap land passes A1·ṡ, the rod land A2·ṡ, through drops d1, d2 that depend on the
+      // flow direction. The opening that satisfies both in the least-squares sense, x = ṡ·(A1² + A2²) /
+      // (Kv·(A1·√d1 + A2·√d2)), is exact in steady motion (there the pressures settle so that each land's
+      // flow matches) and stays right for small motion about rest, where the pressures have not moved.
       const double v = in.s_ref_dot(i);
-      const double dp = v >= 0 ? sp.supply_pressure_pa - p1 : p1 - sp.tank_pressure_pa;
-      u_ff = a.flow_ff_gain * A1 * v / (plant.valve_gain()(i) * std::sqrt(std::max(dp, p.min_valve_drop_pa)));
+      const double d1 = v >= 0 ? sp.supply_pressure_pa - p1 : p1 - sp.tank_pressure_pa;
+      const double d2 = v >= 0 ? p2 - sp.tank_pressure_pa : sp.supply_pressure_pa - p2;
+      const double kq = plant.valve_gain()(i) * (A1 * std::sqrt(std::max(d1, p.min_valve_drop_pa)) +
+                                                 A2 * std::sqrt(std::max(d2, p.min_valve_drop_pa)));
+      u_ff = a.flow_ff_gain * (A1 * A1 + A2 * A2) * v / kq;
     }
     const double u_lin = a.force_gain_per_n * (o.u - f_meas) + u_ff;
     const double u = std::clamp(u_lin, -1.0, 1.0);

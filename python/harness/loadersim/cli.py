@@ -61,12 +61,58 @@ def cmd_sizing(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_bandwidth(args: argparse.Namespace) -> int:
-    """Closed-loop frequency response over the operating grid, measured on the nonlinear loop."""
-    from .harness import measure_grid, write_bandwidth_report
+def _config(args: argparse.Namespace):
     from .settings import Config
 
     cfg = Config.from_toml(args.config) if args.config else Config.default()
+    if getattr(args, "gains", None):
+        cfg = cfg.with_gains(args.gains)
+    return cfg
+
+
+def cmd_tune(args: argparse.Namespace) -> int:
+    """Model-based gains over the operating grid (linear loop), with the report of every point."""
+    from .harness.tuning import tune, write_tune_report
+
+    cfg = _config(args)
+    print(f"loadersim {__version__}: tuning the servo gains of {cfg.source} over 9 poses × 3 payloads × 3 βe")
+    res = tune(cfg, seed=args.seed, workers=args.workers, maxiter=args.maxiter, progress=True)
+    files = write_tune_report(res, args.out)
+    print(
+        f"\n{'pose':<12}{'payload':>8}{'βe GPa':>8}{'bw1 Hz':>8}{'bw4 Hz':>8}{'PM min':>8}{'GM min':>8}"
+        f"{'Ms max':>8}{'|T|max':>8}{'ζ min':>7}{'ff 8Hz dB 1/4':>15}  ok"
+    )
+    for p in res.points:
+        m = p.metrics
+        print(
+            f"{p.name:<12}{p.payload:>8.1f}{p.bulk_modulus_gpa:>8.1f}{p.bandwidth_hz[0]:>8.2f}{p.bandwidth_hz[1]:>8.2f}"
+            f"{min(m.pm_deg):>8.1f}{min(m.gm_db):>8.1f}{max(m.ms):>8.2f}{m.peak_t:>8.2f}{m.zeta_min:>7.3f}"
+            f"{p.ff_gain_db_8hz[0]:>8.2f}{p.ff_gain_db_8hz[1]:>7.2f}  {'yes' if p.meets else 'NO'}"
+        )
+    for a, g in zip("14", res.gains, strict=True):
+        print(
+            f"actuator {a}: kp {g.kp:.4g} N/m, ki {g.ki:.4g} N/(m·s), kd {g.kd:.4g} N·s/m, tau_s {g.tau_s:.3g} s, "
+            f"force_gain_per_n {g.force_gain_per_n:.3g} 1/N, flow_ff_gain {g.flow_ff_gain:.3g}"
+        )
+    ok = sum(p.meets for p in res.points)
+    nom = [p for p in res.points if p.ff_meets is not None]
+    print(
+        f"worst linear bandwidth {res.worst_bandwidth_hz:.2f} Hz; {ok}/{len(res.points)} points meet every loop "
+        f"constraint; with feed-forward 8 Hz within ±1 dB and 15° at {sum(p.ff_meets for p in nom)}/{len(nom)} "
+        f"nominal-βe points; large-signal (2 Hz, 20/15 mm) tracking error "
+        + " / ".join(f"{100 * e:.2f} %" for e in res.large_signal_error)
+        + f" of the reference RMS; {res.evaluations} evaluations in {res.seconds:.0f} s"
+    )
+    print("wrote " + ", ".join(str(f) for f in files.values()))
+    print(f"check on the nonlinear loop: loadersim bandwidth --gains {files['gains']}")
+    return 0 if res.feasible else 1
+
+
+def cmd_bandwidth(args: argparse.Namespace) -> int:
+    """Closed-loop frequency response over the operating grid, measured on the nonlinear loop."""
+    from .harness import measure_grid, write_bandwidth_report
+
+    cfg = _config(args)
     points = measure_grid(cfg, amplitude_m=args.amplitude_mm * 1e-3, workers=args.workers, progress=True)
     files = write_bandwidth_report(points, args.out)
     print(f"{'pose':<12}{'payload':>8}{'axis':>6}{'ff':>5}{'-3 dB, Hz':>11}{'@8 Hz dB':>10}{'@8 Hz deg':>11}")
@@ -108,10 +154,22 @@ def build_parser() -> argparse.ArgumentParser:
     sizing.set_defaults(func=cmd_sizing)
     bw = sub.add_parser("bandwidth", help="measure the closed-loop frequency response over the operating grid")
     bw.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    bw.add_argument("--gains", help="a gain file ([controller] only, e.g. from loadersim tune) laid over the config")
     bw.add_argument("--out", default="out/bandwidth", help="output folder (default: out/bandwidth)")
     bw.add_argument("--amplitude-mm", type=float, default=1.5, help="small-signal amplitude, mm (default 1.5)")
     bw.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
     bw.set_defaults(func=cmd_bandwidth)
+    tn = sub.add_parser(
+        "tune",
+        help="tune the servo gains on the linear model over the operating grid (margins, Ms, |T|, ζ constraints)",
+    )
+    tn.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    tn.add_argument("--gains", help="a gain file laid over the config: the search starts from it")
+    tn.add_argument("--out", default="out/tune", help="output folder (default: out/tune)")
+    tn.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
+    tn.add_argument("--maxiter", type=int, default=15, help="generations per round (default 15)")
+    tn.add_argument("--workers", type=int, default=2, help="parallel evaluations (default 2)")
+    tn.set_defaults(func=cmd_tune)
     return parser
 
 

@@ -112,13 +112,28 @@ def _plant_at(op):
     return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
 
 
+def flow_ff_scale(c: Config, p: np.ndarray, i: int) -> float:
+    """∂u_ff/∂ṡ_ref of the C++ flow feed-forward (u_ff = k_flow·ṡ·(A1² + A2²)/(Kv·(A1·√d1 + A2·√d2))) at the
+    rest pressures p (4), per unit k_flow, averaged over both flow directions (the land drops d1, d2 switch with
+    the sign of ṡ_ref), s/m."""
+    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
+    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
+    A1, A2 = _areas(c, i)
+    p1, p2 = p[2 * i], p[2 * i + 1]
+    scale = 0.0
+    for d1, d2 in ((PS - p1, p2 - PT), (p1 - PT, PS - p2)):
+        kq = _valve_gain(c, i) * (A1 * np.sqrt(max(d1, floor)) + A2 * np.sqrt(max(d2, floor)))
+        scale += 0.5 * (A1**2 + A2**2) / kq
+    return float(scale)
+
+
 def linear_model(
     cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None, loop_breaks: bool = False
 ):
     """Discrete closed loop (dt = controller period) assembled with `interconnect` from the ZOH-sampled plant,
     the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the linearised
-    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow (u_ff = k_flow·A1·δṡ_ref·⟨1/(Kv·√Δp)⟩, the
-    mean over both flow directions) feed-forwards. `feedforward` defaults to the configuration's switches.
+    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow (u_ff = k_flow·δṡ_ref·`flow_ff_scale`, the mean
+    over both flow directions) feed-forwards. `feedforward` defaults to the configuration's switches.
     Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s) and rdd1, rdd4 (m/s²);
     outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N). With `loop_breaks`, extra
     inputs d1, d4 (added to the valve commands) and dF1, dF4 (added to the force demands) come last: the
@@ -152,7 +167,6 @@ def linear_model(
     fd_out = "Fdp" if loop_breaks else "Fd"
     if ff:
         c, _, M, K, p = op
-        sup = c.hydraulics.supply
         kid = np.diag([ctl.axis[i].id_ff_gain if use_id else 0.0 for i in range(2)])
         parts.append(
             ct.ss(
@@ -166,15 +180,7 @@ def linear_model(
                 name="id_ff",
             )
         )
-        gflow = np.zeros(2)
-        for i in range(2):
-            kv = _valve_gain(c, i)
-            A1 = _areas(c, i)[0]
-            floor = ctl.min_valve_drop_pa
-            dp_out = max(sup.supply_pressure_pa - p[2 * i], floor)
-            dp_in = max(p[2 * i] - sup.tank_pressure_pa, floor)
-            mean_inv = 0.5 * (1 / np.sqrt(dp_out) + 1 / np.sqrt(dp_in))
-            gflow[i] = (ctl.axis[i].flow_ff_gain if use_flow else 0.0) * A1 / kv * mean_inv
+        gflow = np.array([(ctl.axis[i].flow_ff_gain if use_flow else 0.0) * flow_ff_scale(c, p, i) for i in range(2)])
         parts.append(
             ct.ss([], [], [], np.diag(gflow), dt, inputs=["rd1", "rd4"], outputs=["uff1", "uff4"], name="flow_ff")
         )

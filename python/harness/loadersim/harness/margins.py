@@ -62,32 +62,40 @@ def _margins(L: np.ndarray) -> tuple[float, float]:
     return float(pm), float(gm)
 
 
+def figures(S: list, T: list, poles_z: np.ndarray, dt_s: float) -> LoopMetrics:
+    """LoopMetrics from the four input sensitivities S (valve 1, valve 4, position 1, position 4) and the two
+    s_i/r_i responses T, sampled on one frequency grid, and the discrete closed-loop poles."""
+    pm, gm, ms = [], [], []
+    for Si in S:
+        p, g = _margins(1.0 / Si - 1.0)
+        pm.append(p)
+        gm.append(g)
+        ms.append(float(np.max(np.abs(Si))))
+    peak_t = max(float(np.max(np.abs(Ti))) for Ti in T)
+    z = np.asarray(poles_z, dtype=complex)
+    z = z[np.abs(z) > 1e-9]  # poles at z = 0 (the delays) are dead-beat: not a mode with a damping ratio
+    s = np.log(z) / dt_s
+    keep = np.abs(s) > 0.1
+    zeta = float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
+    return LoopMetrics(pm, gm, ms, peak_t, zeta)
+
+
+def metric_freqs(dt_s: float, n_freqs: int = 600) -> np.ndarray:
+    """The frequency grid of the margins, rad/s: 0.1 Hz to just below the Nyquist frequency."""
+    return np.logspace(np.log10(2 * np.pi * 0.1), np.log10(0.98 * np.pi / dt_s), n_freqs)
+
+
 def loop_metrics(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, n_freqs: int = 600) -> LoopMetrics:
     import control as ct
 
     dt = Simulator(cfg).dt_s
     sys = linear_model(cfg, pose, payload, feedforward=False, loop_breaks=True)
-    w = np.logspace(np.log10(2 * np.pi * 0.1), np.log10(0.98 * np.pi / dt), n_freqs)
-    names = sys.input_labels
-    outs = sys.output_labels
-    pm, gm, ms = [], [], []
-    for out, inp in (("u1", "d1"), ("u4", "d4"), ("Fd1", "dF1"), ("Fd4", "dF4")):
-        S = ct.frequency_response(sys[outs.index(out), names.index(inp)], w).complex.ravel()
-        L = 1.0 / S - 1.0
-        p, g = _margins(L)
-        pm.append(p)
-        gm.append(g)
-        ms.append(float(np.max(np.abs(S))))
-    peak_t = max(
-        float(np.max(np.abs(ct.frequency_response(sys[outs.index(f"s{a}"), names.index(f"r{a}")], w).complex)))
-        for a in ("1", "4")
-    )
-    z = ct.poles(sys).astype(complex)
-    z = z[np.abs(z) > 1e-9]  # poles at z = 0 (the delays) are dead-beat: not a mode with a damping ratio
-    s = np.log(z) / dt
-    keep = np.abs(s) > 0.1
-    zeta = float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
-    return LoopMetrics(pm, gm, ms, peak_t, zeta)
+    w = metric_freqs(dt, n_freqs)
+    names, outs = sys.input_labels, sys.output_labels
+    resp = lambda o, i: ct.frequency_response(sys[outs.index(o), names.index(i)], w).complex.ravel()  # noqa: E731
+    S = [resp(o, i) for o, i in (("u1", "d1"), ("u4", "d4"), ("Fd1", "dF1"), ("Fd4", "dF4"))]
+    T = [resp(f"s{a}", f"r{a}") for a in ("1", "4")]
+    return figures(S, T, ct.poles(sys), dt)
 
 
 def write_margins_report(cfg: Config, out_dir) -> tuple[Path, str]:

@@ -25,7 +25,7 @@ namespace loadersim {
 struct ValveParams {
   double rated_flow_m3ps = 60.0 / 60000.0;  // QN per metering land at rated_drop_pa (60 l/min)
   double rated_drop_pa = 35e5;              // ΔpN per land (servo-valve rating: 70 bar total)
-  double bandwidth_hz = 120.0;              // frequency of −90° phase (= natural frequency of the 2nd order)
+  double bandwidth_hz = 250.0;              // frequency of −90° phase (= natural frequency of the 2nd order)
   double damping = 0.7;                     // ζv
   double lap = 0.0;                         // overlap, fraction of full opening (> 0 overlap, < 0 underlap)
   double null_leakage_m3ps_pa = 1e-12;      // Kc0: laminar P→chamber and chamber→T at null, per chamber

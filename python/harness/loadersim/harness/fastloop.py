@@ -1,0 +1,180 @@
+"""The linear closed loop of `linear_model` assembled directly as numpy matrices, for the tuning optimiser.
+
+`linear_model` builds the loop with python-control's `interconnect` and named signals: the readable model, and
+the one the checks against the nonlinear simulation use. An optimiser evaluates the loop thousands of times over
+the operating grid, so here the same equations are written out once as matrices. The part that does not depend
+on the gains (the ZOH-sampled plant, M, K and the flow feed-forward scale at the operating point) is computed
+once per point (`PointModel`); the gains then only fill in a few entries. A test holds the two formulations
+equal (tests/python/test_tuning.py).
+
+Closed-loop state X = [plant x (12, linear.linear_plant's order), delayed command q (2), PID 1 (I, D[k−1],
+y[k−1]), PID 4 (same)]; inputs w = [r1, r4, rd1, rd4, rdd1, rdd4, d1, d4, dF1, dF4]; outputs [s1, s4, u1, u4,
+Fd1, Fd4] (the signals of `linear_model(..., loop_breaks=True)`). Per sample k, axis i:
+    v_i  = PID_i(r_i, s_i, ff_i),  ff_i = k_id,i·(K·r + M·r̈)_i
+    Fd_i = v_i + dF_i,             uc_i = K_F,i·(Fd_i − Fm_i) + g_flow,i·ṙ_i
+    u    = q + d,                  x⁺ = Ad·x + Bd·u,  q⁺ = uc
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import numpy as np
+
+from ..settings import Config
+from ..simulator import Simulator
+from .linear import _operating_point, _plant_at, flow_ff_scale
+
+__all__ = ["AxisGainVector", "PointModel", "closed_loop", "frequency_response"]
+
+INPUTS = ("r1", "r4", "rd1", "rd4", "rdd1", "rdd4", "d1", "d4", "dF1", "dF4")
+OUTPUTS = ("s1", "s4", "u1", "u4", "Fd1", "Fd4")
+
+
+@dataclass(frozen=True)
+class AxisGainVector:
+    """The tuned gains of one axis: outer PID (kp N/m, ki N/(m·s), kd N·s/m, tau_s s), inner force gain (1/N),
+    feed-forward gains (dimensionless)."""
+
+    kp: float
+    ki: float
+    kd: float
+    tau_s: float
+    force_gain_per_n: float
+    flow_ff_gain: float = 1.0
+    id_ff_gain: float = 1.0
+
+    @classmethod
+    def from_config(cls, cfg: Config, axis: int) -> AxisGainVector:
+        a = cfg.controller.axis[axis]
+        p = a.position
+        return cls(p.kp, p.ki, p.kd, p.tau_s, a.force_gain_per_n, a.flow_ff_gain, a.id_ff_gain)
+
+
+@dataclass
+class PointModel:
+    """The gain-independent part of the linear loop at one operating point."""
+
+    name: str
+    pose: tuple  # (roll, pitch), rad
+    payload: float
+    bulk_modulus_pa: float
+    dt_s: float
+    Ad: np.ndarray  # (12, 12)
+    Bd: np.ndarray  # (12, 2)
+    Cs: np.ndarray  # (2, 12): s
+    Cf: np.ndarray  # (2, 12): Fm
+    M: np.ndarray  # (2, 2) actuator-space mass matrix, kg
+    K: np.ndarray  # (2, 2) ∂F_static/∂s, N/m
+    flow_scale: np.ndarray  # (2,) u_ff per (flow_ff_gain · ṙ), s/m
+
+    @classmethod
+    def build(
+        cls, cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, bulk_modulus_pa: float | None = None, name: str = ""
+    ) -> PointModel:
+        from scipy.linalg import expm
+
+        c = cfg
+        if bulk_modulus_pa is not None:
+            c = cfg.copy()
+            sup = c.hydraulics.supply
+            sup.bulk_modulus_pa = float(bulk_modulus_pa)
+            c.hydraulics.supply = sup
+        dt = Simulator(c).dt_s
+        op = _operating_point(c, pose, payload)
+        P = _plant_at(op)
+        n = P.nstates
+        aug = np.zeros((n + 2, n + 2))
+        aug[:n, :n], aug[:n, n:] = P.A, P.B
+        E = expm(aug * dt)
+        cs, _, M, K, p = op
+        scale = np.array([flow_ff_scale(cs, p, i) for i in range(2)])
+        return cls(
+            name,
+            (float(pose[0]), float(pose[1])),
+            float(payload),
+            float(cs.hydraulics.supply.bulk_modulus_pa),
+            dt,
+            E[:n, :n],
+            E[:n, n:],
+            np.asarray(P.C[:2]),
+            np.asarray(P.C[2:4]),
+            M,
+            K,
+            scale,
+        )
+
+
+def _pid(g: AxisGainVector, dt: float):
+    a = g.tau_s / (g.tau_s + dt)
+    c = g.kd / (g.tau_s + dt)
+    kit = g.ki * dt
+    A = np.array([[1.0, 0.0, 0.0], [0.0, a, c], [0.0, 0.0, 0.0]])
+    B = np.array([[kit, -kit, 0.0], [0.0, -c, 0.0], [0.0, 1.0, 0.0]])  # columns r, y, ff
+    C = np.array([1.0, a, c])
+    D = np.array([g.kp, -g.kp - c, 1.0])
+    return A, B, C, D
+
+
+def closed_loop(pm: PointModel, gains, feedforward: bool = False):
+    """(A, B, C, D) of the discrete closed loop, inputs INPUTS, outputs OUTPUTS. `gains` is one
+    AxisGainVector per axis; without `feedforward` the ṙ, r̈ columns and the ID term are zero."""
+    nx = pm.Ad.shape[0]
+    n = nx + 2 + 6
+    iq, iz = nx, nx + 2
+    A = np.zeros((n, n))
+    B = np.zeros((n, len(INPUTS)))
+    C = np.zeros((len(OUTPUTS), n))
+    D = np.zeros((len(OUTPUTS), len(INPUTS)))
+    A[:nx, :nx] = pm.Ad
+    A[:nx, iq : iq + 2] = pm.Bd
+    B[:nx, 6:8] = pm.Bd
+    for i in range(2):
+        g = gains[i]
+        Ap, Bp, Cp, Dp = _pid(g, pm.dt_s)
+        z = slice(iz + 3 * i, iz + 3 * i + 3)
+        # ff_i as a row over the inputs: k_id·(K[i]·r + M[i]·r̈)
+        ffw = np.zeros(len(INPUTS))
+        if feedforward:
+            ffw[0:2] = g.id_ff_gain * pm.K[i]
+            ffw[4:6] = g.id_ff_gain * pm.M[i]
+        # PID state update
+        A[z, z] = Ap
+        A[z, :nx] += np.outer(Bp[:, 1], pm.Cs[i])
+        B[z, i] += Bp[:, 0]
+        B[z] += np.outer(Bp[:, 2], ffw)
+        # v_i = Cp·z + Dp_r·r_i + Dp_y·s_i + Dp_ff·ff_i; Fd_i = v_i + dF_i
+        v_x = np.zeros(n)
+        v_x[z] = Cp
+        v_x[:nx] += Dp[1] * pm.Cs[i]
+        v_w = Dp[2] * ffw
+        v_w[i] += Dp[0]
+        fd_x, fd_w = v_x, v_w.copy()
+        fd_w[8 + i] += 1.0
+        # q⁺_i = uc_i = K_F·(Fd_i − Fm_i) + g_flow·ṙ_i
+        A[iq + i] = g.force_gain_per_n * fd_x
+        A[iq + i, :nx] -= g.force_gain_per_n * pm.Cf[i]
+        B[iq + i] = g.force_gain_per_n * fd_w
+        if feedforward:
+            B[iq + i, 2 + i] += g.flow_ff_gain * pm.flow_scale[i]
+        # outputs
+        C[i, :nx] = pm.Cs[i]
+        C[2 + i, iq + i] = 1.0
+        D[2 + i, 6 + i] = 1.0
+        C[4 + i] = fd_x
+        D[4 + i] = fd_w
+    return A, B, C, D
+
+
+def frequency_response(sys, w_rad_s: np.ndarray, dt_s: float, inputs=None, outputs=None) -> np.ndarray:
+    """Complex response (len(w), n_outputs, n_inputs) of the discrete (A, B, C, D) at z = e^{jωT}; `inputs` and
+    `outputs` pick columns and rows by index."""
+    A, B, C, D = sys
+    if inputs is not None:
+        B, D = B[:, inputs], D[:, inputs]
+    if outputs is not None:
+        C, D = C[outputs], D[outputs]
+    z = np.exp(1j * np.asarray(w_rad_s) * dt_s)
+    n = A.shape[0]
+    X = np.linalg.solve(z[:, None, None] * np.eye(n) - A, np.broadcast_to(B, (len(z), *B.shape)))
+    return C @ X + D

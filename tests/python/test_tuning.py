@@ -1,0 +1,167 @@
+"""The tuning harness: the matrix form of the loop equals the interconnect model, tuning a small case meets its
+constraints (checked again by the independent interconnect formulation), its gain file round-trips, and the
+shipped default gains meet issue 4's figures at the middle pose on the nonlinear C++ loop."""
+
+import control as ct
+import numpy as np
+import pytest
+
+import loadersim
+from loadersim.harness import linear_model, loop_metrics, measure_frequency_response, reference_response
+from loadersim.harness.fastloop import INPUTS, OUTPUTS, AxisGainVector, PointModel, closed_loop, frequency_response
+from loadersim.harness.tuning import Constraints, evaluate, tune, write_tune_report
+
+CORNER = (np.radians(-6.3), np.radians(-5.3))
+
+
+@pytest.mark.parametrize("feedforward", [False, True])
+def test_matrix_loop_equals_the_interconnect_model(feedforward):
+    # Two formulations of the same equations: every input/output pair at a corner, light payload, 0.5–2000 Hz.
+    cfg = loadersim.Config.default()
+    pm = PointModel.build(cfg, CORNER, 0.8)
+    gains = [AxisGainVector.from_config(cfg, a) for a in range(2)]
+    w = 2 * np.pi * np.logspace(np.log10(0.5), np.log10(900.0), 40)
+    H = frequency_response(closed_loop(pm, gains, feedforward), w, pm.dt_s)
+    sys = linear_model(cfg, CORNER, 0.8, feedforward=feedforward, loop_breaks=True)
+    ref = ct.frequency_response(sys, w).complex
+    for o in sys.output_labels:
+        for i in sys.input_labels:
+            a = ref[sys.output_labels.index(o), sys.input_labels.index(i)]
+            b = H[:, OUTPUTS.index(o), INPUTS.index(i)]
+            assert np.max(np.abs(a - b)) <= 1e-9 * max(np.max(np.abs(a)), 1e-12), (o, i)
+    assert np.allclose(
+        np.sort_complex(np.linalg.eigvals(closed_loop(pm, gains)[0])).round(9)[-4:],
+        np.sort_complex(ct.poles(linear_model(cfg, CORNER, 0.8, feedforward=False, loop_breaks=True))).round(9)[-4:],
+    )
+
+
+def test_point_figures_equal_loop_metrics():
+    cfg = loadersim.Config.default()
+    pm = PointModel.build(cfg, (0.0, 0.0), 1.0)
+    f = evaluate(pm, [AxisGainVector.from_config(cfg, a) for a in range(2)])
+    m = loop_metrics(cfg)
+    np.testing.assert_allclose(f.metrics.pm_deg, m.pm_deg, rtol=1e-9)
+    np.testing.assert_allclose(f.metrics.gm_db, m.gm_db, rtol=1e-9)
+    np.testing.assert_allclose(f.metrics.ms, m.ms, rtol=1e-9)
+    assert f.metrics.zeta_min == pytest.approx(m.zeta_min, rel=1e-6)
+
+
+def _detuned(cfg):
+    """The default config with a force loop 3× too hot and a slow outer loop: it breaks the constraints."""
+    bad = cfg.copy()
+    axes = list(bad.controller.axis)
+    for a in axes:
+        a.force_gain_per_n *= 3.0
+        pid = a.position
+        pid.kp *= 0.2
+        pid.ki *= 0.2
+        a.position = pid
+    bad.controller.axis = axes
+    return bad
+
+
+def test_tuning_a_small_case_meets_its_constraints(tmp_path):
+    # Middle pose and one corner, nominal payload, nominal and stiff oil; the search starts from gains that
+    # violate the constraints. The result is checked with the interconnect model, not with the optimiser's own
+    # evaluation.
+    cfg = _detuned(loadersim.Config.default())
+    poses = [("middle", 0.0, 0.0), ("corner --", *CORNER)]
+    c = Constraints()
+    before = evaluate(PointModel.build(cfg, CORNER, 1.0, 1.4e9), [AxisGainVector.from_config(cfg, a) for a in range(2)])
+    assert c.violation(before.metrics) > 0
+    res = tune(
+        cfg,
+        poses=poses,
+        payloads=(1.0,),
+        bulk_moduli_pa=(1.0e9, 1.4e9),
+        rounds=1,
+        maxiter=10,
+        popsize=6,
+        polish_iter=150,
+        tune_feedforward=False,
+    )
+    assert res.feasible and len(res.points) == 4
+    for name, r, p in poses:
+        for beta in (1.0e9, 1.4e9):
+            k = res.config.copy()
+            sup = k.hydraulics.supply
+            sup.bulk_modulus_pa = beta
+            k.hydraulics.supply = sup
+            m = loop_metrics(k, (r, p), 1.0)
+            assert m.meets(c.pm_deg, c.gm_db, c.ms, c.peak_t, c.zeta), (name, beta, m)
+    # the reported bandwidth is the first −3 dB crossing of the interconnect model's s/r
+    mid = next(f for f in res.points if f.name == "middle" and f.bulk_modulus_gpa == 1.0)
+    sys = linear_model(res.config, feedforward=False)
+    for a in (0, 1):
+        bw = mid.bandwidth_hz[a]
+        below = np.abs(reference_response(sys, a, [0.97 * bw, 1.03 * bw]))
+        assert below[0] > 1 / np.sqrt(2) > below[1], (a, bw, below)
+    assert res.worst_bandwidth_hz > 6.0  # well above the detuned start (checked below)
+    assert min(before.bandwidth_hz) < res.worst_bandwidth_hz
+
+    # the gain file round-trips: Python reads back the tuned gains
+    files = write_tune_report(res, tmp_path)
+    assert all(p.exists() for p in files.values())
+    back = loadersim.Config.default().with_gains(files["gains"])
+    for a in range(2):
+        g = AxisGainVector.from_config(back, a)
+        for k in g.__dataclass_fields__:
+            assert getattr(g, k) == pytest.approx(getattr(res.gains[a], k), rel=1e-12), (a, k)
+
+
+def test_tightening_a_constraint_is_felt():
+    # The constraint is a real constraint: demanding Ms ≤ 1.2 at the shipped gains fails where Ms ≤ 1.7 holds.
+    cfg = loadersim.Config.default()
+    f = evaluate(PointModel.build(cfg), [AxisGainVector.from_config(cfg, a) for a in range(2)])
+    assert Constraints().violation(f.metrics) == 0.0
+    assert Constraints(ms=1.2).violation(f.metrics) > 0.0
+
+
+# ---- the shipped default gains at the middle pose (issue 4's required figures; the full grid runs in
+# `loadersim tune` / `loadersim bandwidth`, not here) -------------------------------------------------------------
+
+
+@pytest.mark.parametrize("beta", [0.7e9, 1.0e9, 1.4e9])
+@pytest.mark.parametrize("payload", [0.8, 1.0, 1.2])
+def test_shipped_gains_meet_the_linear_constraints_in_the_middle(payload, beta):
+    cfg = loadersim.Config.default()
+    f = evaluate(PointModel.build(cfg, (0.0, 0.0), payload, beta), [AxisGainVector.from_config(cfg, a) for a in (0, 1)])
+    assert f.meets, f.metrics
+    assert min(f.bandwidth_hz) >= 8.0
+
+
+@pytest.mark.parametrize("payload", [0.8, 1.0, 1.2])
+def test_shipped_gains_on_the_nonlinear_loop_in_the_middle(payload):
+    # Measured on the C++ loop by stepped sines at 1.5 mm: feedback alone stays above −3 dB up to 8 Hz (so the
+    # first crossing is ≥ 8 Hz); with feed-forward the 8 Hz gain is within ±1 dB and the lag ≤ 15°; the linear
+    # prediction agrees within 1 dB and 5° up to 12 Hz, both settings.
+    cfg = loadersim.Config.default()
+    f = np.array([2.0, 4.0, 6.0, 8.0, 10.0, 12.0])
+    for ff in (False, True):
+        sys = linear_model(cfg, (0.0, 0.0), payload, feedforward=ff)
+        for a in (0, 1):
+            _, g, ph = measure_frequency_response(cfg, a, f, 0.0015, payload=payload, feedforward=ff)
+            db = 20 * np.log10(g)
+            if not ff:
+                assert np.all(db[f <= 8.0] > -3.0), (a, db)
+            else:
+                assert abs(db[f == 8.0][0]) <= 1.0, (a, db)
+                assert ph[f == 8.0][0] >= -15.0, (a, ph)
+            h = reference_response(sys, a, f)
+            assert np.all(np.abs(20 * np.log10(np.abs(h)) - db) <= 1.0), (ff, a, 20 * np.log10(np.abs(h)) - db)
+            dphi = (np.degrees(np.angle(h)) - ph + 180) % 360 - 180
+            assert np.all(np.abs(dphi) <= 5.0), (ff, a, dphi)
+
+
+def test_tune_command_help_and_a_bad_config(tmp_path, capsys):
+    from loadersim.cli import main
+
+    with pytest.raises(SystemExit) as e:
+        main(["tune", "--help"])
+    assert e.value.code == 0
+    assert "--out" in capsys.readouterr().out
+    bad = tmp_path / "bad.toml"
+    bad.write_text("[controller.actuator1]\nkp = -1.0\n")
+    assert main(["tune", "--config", str(bad), "--out", str(tmp_path / "o")]) == 2
+    err = capsys.readouterr().err
+    assert str(bad) in err and "controller.actuator1" in err, err
