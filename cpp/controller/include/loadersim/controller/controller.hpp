@@ -3,8 +3,8 @@
 //   F_ff[k]  = k_id·F_id,i(s_ref, ṡ_ref, s̈_ref)                 inverse-dynamics feed-forward (3.7)
 //   F_d[k]   = clamp(PID(s_ref,i − s_meas,i; ff = F_ff), −F_pull,max, F_push,max)      outer loop, pid.hpp
 //   F_m[k]   = A1·p1,meas − A2·p2,meas                           measured actuator force
-//   u_ff[k]  = k_flow·q_ref / (Kv·√Δp),  q_ref = A1·ṡ_ref,i,  Δp = PS − p1 (ṡ_ref ≥ 0) or p1 − PT (< 0),
-//              Δp ≥ Δp_min                                       flow feed-forward with the √-pressure correction
+//   u_ff[k]  = k_flow·(A1² + A2²)·ṡ_ref,i / (Kv·(A1·√d1 + A2·√d2))   flow feed-forward, both lands
+//              d1 = PS − p1, d2 = p2 − PT (ṡ_ref ≥ 0); d1 = p1 − PT, d2 = PS − p2 (< 0); each ≥ Δp_min
 //   u[k]     = clamp(K_F·(F_d − F_m) + u_ff, −1, 1)              inner force loop → valve command
 // `feedforward` switches both feed-forwards together; each has its own switch and gain as well. Anti-windup
 // acts on both saturations: the force-demand limit is the PID's own limit, and a valve at ±1 is reported to
@@ -36,8 +36,8 @@ struct ControllerParams {
   double force_limit_fraction = 0.9;  // F_d limited to this fraction of the stall force each way
   double min_valve_drop_pa = 5e5;     // Δp floor of the √ correction
 
-  /// Hand-set gains for the default plant (docs/controller.md says how they were chosen; the tuning harness
-  /// replaces them).
+  /// The gains `loadersim tune` found for the default plant (docs/controller.md gives the search and the
+  /// figures; configs/default.toml carries the same numbers).
   static ControllerParams defaults();
 };
 
