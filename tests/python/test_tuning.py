@@ -165,3 +165,14 @@ def test_tune_command_help_and_a_bad_config(tmp_path, capsys):
     assert main(["tune", "--config", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
     assert str(bad) in err and "controller.actuator1" in err, err
+
+
+def test_feedforward_at_the_coupled_corner_stays_within_1db():
+    # Corner (+roll, −pitch) with payload 1.2: the strongly coupled pose where the feed-forward response of
+    # actuator 4 rose to +1.73 dB at 8 Hz before the flow feed-forward supplied the oil-compressibility flow
+    # (docs/controller.md). Nonlinear loop, 1.5 mm.
+    cfg = loadersim.Config.default()
+    pose = (np.radians(6.3), np.radians(-5.3))
+    for a in (0, 1):
+        _, g, ph = measure_frequency_response(cfg, a, [8.0], 0.0015, pose=pose, payload=1.2, feedforward=True)
+        assert abs(20 * np.log10(g[0])) <= 1.0 and ph[0] >= -15.0, (a, g, ph)

@@ -107,13 +107,26 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
       // flow direction. The opening that satisfies both in the least-squares sense, x = ṡ·(A1² + A2²) /
       // (Kv·(A1·√d1 + A2·√d2)), is exact in steady motion (there the pressures settle so that each land's
       // flow matches) and stays right for small motion about rest, where the pressures have not moved.
+      // Building the force F_ff also takes flow: the chambers' oil is compressed. At a fixed piston, one
+      // opening x changes the force at Ḟ = βe·Kv·x·(A1·√d1/V1 + A2·√d2/V2); that inverse, with Ḟ_ff from the
+      // last two samples, is added.
       const double v = in.s_ref_dot(i);
       const double d1 = v >= 0 ? sp.supply_pressure_pa - p1 : p1 - sp.tank_pressure_pa;
       const double d2 = v >= 0 ? p2 - sp.tank_pressure_pa : sp.supply_pressure_pa - p2;
-      const double kq = plant.valve_gain()(i) * (A1 * std::sqrt(std::max(d1, p.min_valve_drop_pa)) +
-                                                 A2 * std::sqrt(std::max(d2, p.min_valve_drop_pa)));
-      u_ff = a.flow_ff_gain * (A1 * A1 + A2 * A2) * v / kq;
+      const double r1 = std::sqrt(std::max(d1, p.min_valve_drop_pa)), r2 = std::sqrt(std::max(d2, p.min_valve_drop_pa));
+      const double kv = plant.valve_gain()(i);
+      double x = (A1 * A1 + A2 * A2) * v / (kv * (A1 * r1 + A2 * r2));
+      if (st.f_ff_valid) {
+        const CylinderParams& cy = plant.params().cylinder[i];
+        const double L = plant.stroke_m()(i);
+        const double xp = std::clamp(in.s_meas(i) - plant.retracted_length_m()(i), 0.0, L);
+        const double V1 = cy.dead_volume_cap_m3 + A1 * xp, V2 = cy.dead_volume_rod_m3 + A2 * (L - xp);
+        const double f_dot = (ff - st.f_ff_prev(i)) / dt;
+        x += f_dot / (sp.bulk_modulus_pa * kv * (A1 * r1 / V1 + A2 * r2 / V2));
+      }
+      u_ff = a.flow_ff_gain * x;
     }
+    st.f_ff_prev(i) = ff;
     const double u_lin = a.force_gain_per_n * (o.u - f_meas) + u_ff;
     const double u = std::clamp(u_lin, -1.0, 1.0);
     out.valve(i) = u;
@@ -125,6 +138,7 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
     out.force_saturation[i] = o.saturated ? (o.v > o.u ? 1 : -1) : 0;
     st.valve_saturation[i] = out.valve_saturation[i];
   }
+  st.f_ff_valid = true;
   return Status::kOk;
 }
 

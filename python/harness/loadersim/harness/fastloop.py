@@ -8,10 +8,10 @@ once per point (`PointModel`); the gains then only fill in a few entries. A test
 equal (tests/python/test_tuning.py).
 
 Closed-loop state X = [plant x (12, linear.linear_plant's order), delayed command q (2), PID 1 (I, D[k−1],
-y[k−1]), PID 4 (same)]; inputs w = [r1, r4, rd1, rd4, rdd1, rdd4, d1, d4, dF1, dF4]; outputs [s1, s4, u1, u4,
-Fd1, Fd4] (the signals of `linear_model(..., loop_breaks=True)`). Per sample k, axis i:
+y[k−1]), PID 4 (same), F_ff[k−1] (2)]; inputs w = [r1, r4, rd1, rd4, rdd1, rdd4, d1, d4, dF1, dF4];
+outputs [s1, s4, u1, u4, Fd1, Fd4] (the signals of `linear_model(..., loop_breaks=True)`). Per sample k, axis i:
     v_i  = PID_i(r_i, s_i, ff_i),  ff_i = k_id,i·(K·r + M·r̈)_i
-    Fd_i = v_i + dF_i,             uc_i = K_F,i·(Fd_i − Fm_i) + g_flow,i·ṙ_i
+    Fd_i = v_i + dF_i,             uc_i = K_F,i·(Fd_i − Fm_i) + k_flow,i·(g_flow,i·ṙ_i + g_comp,i·Ḟ_ff,i)
     u    = q + d,                  x⁺ = Ad·x + Bd·u,  q⁺ = uc
 """
 
@@ -23,7 +23,7 @@ import numpy as np
 
 from ..settings import Config
 from ..simulator import Simulator
-from .linear import _operating_point, _plant_at, flow_ff_scale
+from .linear import _operating_point, _plant_at, compressibility_ff_scale, flow_ff_scale
 
 __all__ = ["AxisGainVector", "PointModel", "closed_loop", "frequency_response"]
 
@@ -67,6 +67,7 @@ class PointModel:
     M: np.ndarray  # (2, 2) actuator-space mass matrix, kg
     K: np.ndarray  # (2, 2) ∂F_static/∂s, N/m
     flow_scale: np.ndarray  # (2,) u_ff per (flow_ff_gain · ṙ), s/m
+    comp_scale: np.ndarray  # (2,) u_ff per (flow_ff_gain · Ḟ_ff), s/N
 
     @classmethod
     def build(
@@ -89,6 +90,7 @@ class PointModel:
         E = expm(aug * dt)
         cs, _, M, K, p = op
         scale = np.array([flow_ff_scale(cs, p, i) for i in range(2)])
+        comp = np.array([compressibility_ff_scale(cs, p, op[1], i) for i in range(2)])
         return cls(
             name,
             (float(pose[0]), float(pose[1])),
@@ -102,6 +104,7 @@ class PointModel:
             M,
             K,
             scale,
+            comp,
         )
 
 
@@ -120,8 +123,8 @@ def closed_loop(pm: PointModel, gains, feedforward: bool = False):
     """(A, B, C, D) of the discrete closed loop, inputs INPUTS, outputs OUTPUTS. `gains` is one
     AxisGainVector per axis; without `feedforward` the ṙ, r̈ columns and the ID term are zero."""
     nx = pm.Ad.shape[0]
-    n = nx + 2 + 6
-    iq, iz = nx, nx + 2
+    n = nx + 2 + 6 + 2
+    iq, iz, iF = nx, nx + 2, nx + 8
     A = np.zeros((n, n))
     B = np.zeros((n, len(INPUTS)))
     C = np.zeros((len(OUTPUTS), n))
@@ -157,6 +160,11 @@ def closed_loop(pm: PointModel, gains, feedforward: bool = False):
         B[iq + i] = g.force_gain_per_n * fd_w
         if feedforward:
             B[iq + i, 2 + i] += g.flow_ff_gain * pm.flow_scale[i]
+            # compressibility part: Ḟ_ff,i = (ff_i[k] − ff_i[k−1]) / T, the previous value held in state iF + i
+            kc = g.flow_ff_gain * pm.comp_scale[i] / pm.dt_s
+            B[iq + i] += kc * ffw
+            A[iq + i, iF + i] -= kc
+            B[iF + i] = ffw
         # outputs
         C[i, :nx] = pm.Cs[i]
         C[2 + i, iq + i] = 1.0

@@ -127,13 +127,33 @@ def flow_ff_scale(c: Config, p: np.ndarray, i: int) -> float:
     return float(scale)
 
 
+def compressibility_ff_scale(c: Config, p: np.ndarray, s0: np.ndarray, i: int) -> float:
+    """∂u_ff/∂Ḟ_ff of the C++ flow feed-forward's compressibility part (u = k_flow·Ḟ_ff/(βe·Kv·(A1·√d1/V1 +
+    A2·√d2/V2))) at the rest pressures p (4) and the chamber volumes at s0, per unit k_flow, averaged over both
+    flow directions, 1/(N/s)."""
+    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
+    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
+    A1, A2 = _areas(c, i)
+    cy = c.hydraulics.cylinder[i]
+    lo, hi = c.mechanism.end_stop_min_m[i], c.mechanism.end_stop_max_m[i]
+    x = min(max(s0[i] - lo, 0.0), hi - lo)
+    V1, V2 = cy.dead_volume_cap_m3 + A1 * x, cy.dead_volume_rod_m3 + A2 * (hi - lo - x)
+    p1, p2 = p[2 * i], p[2 * i + 1]
+    scale = 0.0
+    for d1, d2 in ((PS - p1, p2 - PT), (p1 - PT, PS - p2)):
+        k = A1 * np.sqrt(max(d1, floor)) / V1 + A2 * np.sqrt(max(d2, floor)) / V2
+        scale += 0.5 / (sup.bulk_modulus_pa * _valve_gain(c, i) * k)
+    return float(scale)
+
+
 def linear_model(
     cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None, loop_breaks: bool = False
 ):
     """Discrete closed loop (dt = controller period) assembled with `interconnect` from the ZOH-sampled plant,
     the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the linearised
-    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow (u_ff = k_flow·δṡ_ref·`flow_ff_scale`, the mean
-    over both flow directions) feed-forwards. `feedforward` defaults to the configuration's switches.
+    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow feed-forwards, u_ff = k_flow·(δṡ_ref·
+    `flow_ff_scale` + Ḟ_ff·`compressibility_ff_scale`), Ḟ_ff the backward difference of F_ff and both scales
+    the mean over both flow directions. `feedforward` defaults to the configuration's switches.
     Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s) and rdd1, rdd4 (m/s²);
     outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N). With `loop_breaks`, extra
     inputs d1, d4 (added to the valve commands) and dF1, dF4 (added to the force demands) come last: the
@@ -180,10 +200,35 @@ def linear_model(
                 name="id_ff",
             )
         )
-        gflow = np.array([(ctl.axis[i].flow_ff_gain if use_flow else 0.0) * flow_ff_scale(c, p, i) for i in range(2)])
+        kflow = np.array([ctl.axis[i].flow_ff_gain if use_flow else 0.0 for i in range(2)])
+        gflow = kflow * np.array([flow_ff_scale(c, p, i) for i in range(2)])
+        gcomp = kflow * np.array([compressibility_ff_scale(c, p, op[1], i) for i in range(2)])
+        # Ḟ_ff as the C++ code forms it: (F_ff[k] − F_ff[k−1]) / T
         parts.append(
-            ct.ss([], [], [], np.diag(gflow), dt, inputs=["rd1", "rd4"], outputs=["uff1", "uff4"], name="flow_ff")
+            ct.ss(
+                np.zeros((2, 2)),
+                np.eye(2),
+                -np.eye(2) / dt,
+                np.eye(2) / dt,
+                dt,
+                inputs=["Fff1", "Fff4"],
+                outputs=["Fffdot1", "Fffdot4"],
+                name="id_ff_rate",
+            )
         )
+        parts.append(
+            ct.ss(
+                [],
+                [],
+                [],
+                np.hstack([np.diag(gflow), np.diag(gcomp)]),
+                dt,
+                inputs=["rd1", "rd4", "Fffdot1", "Fffdot4"],
+                outputs=["uff1", "uff4"],
+                name="flow_ff",
+            )
+        )
+
     for i, a in enumerate(("1", "4")):
         ax = ctl.axis[i]
         pid = pid_statespace(ax.position, dt)

@@ -3,8 +3,10 @@
 //   F_ff[k]  = k_id·F_id,i(s_ref, ṡ_ref, s̈_ref)                 inverse-dynamics feed-forward (3.7)
 //   F_d[k]   = clamp(PID(s_ref,i − s_meas,i; ff = F_ff), −F_pull,max, F_push,max)      outer loop, pid.hpp
 //   F_m[k]   = A1·p1,meas − A2·p2,meas                           measured actuator force
-//   u_ff[k]  = k_flow·(A1² + A2²)·ṡ_ref,i / (Kv·(A1·√d1 + A2·√d2))   flow feed-forward, both lands
-//              d1 = PS − p1, d2 = p2 − PT (ṡ_ref ≥ 0); d1 = p1 − PT, d2 = PS − p2 (< 0); each ≥ Δp_min
+//   u_ff[k]  = k_flow·[(A1² + A2²)·ṡ_ref,i / (Kv·(A1·√d1 + A2·√d2))          flow feed-forward: both lands move
+//                      + Ḟ_ff,i / (βe·Kv·(A1·√d1/V1 + A2·√d2/V2))]           the piston; the oil is compressed
+//              d1 = PS − p1, d2 = p2 − PT (ṡ_ref ≥ 0); d1 = p1 − PT, d2 = PS − p2 (< 0); each ≥ Δp_min;
+//              Ḟ_ff = (F_ff[k] − F_ff[k−1])/T; V1, V2 the chamber volumes at the measured stroke
 //   u[k]     = clamp(K_F·(F_d − F_m) + u_ff, −1, 1)              inner force loop → valve command
 // `feedforward` switches both feed-forwards together; each has its own switch and gain as well. Anti-windup
 // acts on both saturations: the force-demand limit is the PID's own limit, and a valve at ±1 is reported to
@@ -63,6 +65,8 @@ struct ControllerState {
   std::array<PidState, 2> pid;
   std::array<int, 2> valve_saturation{{0, 0}};  // of the previous sample, fed to the PID
   Vector2 last_error = Vector2::Zero();          // s_ref − s_meas of the previous sample (for bumpless retunes)
+  Vector2 f_ff_prev = Vector2::Zero();           // k_id·F_id of the previous sample (2), N: its rate sizes the
+  bool f_ff_valid = false;                       // compressibility part of the flow feed-forward
 };
 
 class Controller {
