@@ -12,8 +12,7 @@ pose × payload × bulk modulus. At every point the linear loop must have
     peak |s_i/r_i| ≤ 1.4,  ζ ≥ 0.15 for every closed-loop pole.
 
 The feed-forward figures at 8 Hz (gain within ±1 dB, lag ≤ 15°, nominal bulk modulus) are reported at every
-point. `Constraints(enforce_ff=True)` makes them constraints as well. On the default plant that search finds no
-feasible gains, so it is off by default (see Constraints).
+point. `Constraints(enforce_ff=True)` makes them constraints as well (see Constraints).
 
 Constraints enter as a penalty: a sum of normalised violations over the points, added to a step, so an
 infeasible candidate always scores worse than a feasible one. The search works on an active set of points: to
@@ -67,9 +66,8 @@ class Constraints:
     ff_gain_db: float = 1.0
     ff_lag_deg: float = 15.0
     # Whether the optimiser enforces the feed-forward figures (otherwise they are only reported). Off by default:
-    # on the default plant no feedback gains found meet them together with the loop constraints. At corner
-    # (+roll, −pitch) with payload 1.2 the coupled mode lifts s4/s_ref4 to +2.5 dB at 8 Hz with k_flow = 1, whatever
-    # the feed-forward gains (docs/controller.md).
+    # with the compressibility part of the flow feed-forward the shipped gains meet them everywhere, and the
+    # extra feed-forward evaluations slow the search by half.
     enforce_ff: bool = False
 
     def ff_violation(self, r_8hz: np.ndarray) -> float:
