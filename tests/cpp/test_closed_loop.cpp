@@ -204,7 +204,10 @@ TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
   EXPECT_EQ(d.configure(Plant(), p).field, "controller.rate_hz");
   p = ControllerParams::defaults();
   p.axis[1].position.tau_s = 0;
-  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator4.position");
+  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator4.tau_s");
+  p = ControllerParams::defaults();
+  p.axis[0].position.ki = -1.0;
+  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator1.ki");
 }
 
 }  // namespace

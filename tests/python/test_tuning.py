@@ -164,7 +164,7 @@ def test_tune_command_help_and_a_bad_config(tmp_path, capsys):
     bad.write_text("[controller.actuator1]\nkp = -1.0\n")
     assert main(["tune", "--config", str(bad), "--out", str(tmp_path / "o")]) == 2
     err = capsys.readouterr().err
-    assert str(bad) in err and "controller.actuator1" in err, err
+    assert f"{bad}:2" in err and "controller.actuator1.kp" in err, err
 
 
 def test_feedforward_at_the_coupled_corner_stays_within_1db():

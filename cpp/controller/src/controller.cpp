@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <string>
+#include <utility>
 
 namespace loadersim {
 
@@ -50,7 +51,11 @@ ConfigError Controller::configure(const Plant& plant, const ControllerParams& p)
   for (int i = 0; i < 2; ++i) {
     const std::string f = std::string("controller.actuator") + (i == 0 ? "1" : "4") + ".";
     const AxisGains& a = p.axis[i];
-    if (!a.position.valid()) return err(f + "position", "gains must be finite and >= 0 with tau_s > 0");
+    const PidGains& pg = a.position;
+    const std::pair<const char*, double> nonneg[] = {{"kp", pg.kp}, {"ki", pg.ki}, {"kd", pg.kd}, {"kt", pg.kt}};
+    for (const auto& [key, value] : nonneg)
+      if (!(std::isfinite(value) && value >= 0)) return err(f + key, "must be finite and >= 0");
+    if (!(std::isfinite(pg.tau_s) && pg.tau_s > 0)) return err(f + "tau_s", "must be finite and > 0");
     if (!(std::isfinite(a.force_gain_per_n) && a.force_gain_per_n >= 0))
       return err(f + "force_gain_per_n", "must be >= 0");
     if (!(std::isfinite(a.flow_ff_gain) && a.flow_ff_gain >= 0)) return err(f + "flow_ff_gain", "must be >= 0");
