@@ -13,6 +13,7 @@ import numpy as np
 
 import loadersim
 from loadersim.harness.fastloop import AxisGainVector, closed_loop
+from loadersim.harness.margins import least_damping
 from loadersim.harness.tuning import build_points, operating_poses
 
 VARIANTS = [  # valve f(−90°) Hz, rate Hz, dead volume per chamber m³
@@ -36,13 +37,6 @@ def variant(vbw: float, rate: float, dead: float) -> loadersim.Config:
     return c
 
 
-def least_damping(pm, gains) -> float:
-    z = np.linalg.eigvals(closed_loop(pm, gains)[0])
-    s = np.log(z[np.abs(z) > 1e-9]) / pm.dt_s
-    s = s[np.abs(s) > 0.1]
-    return float(np.min(-s.real / np.abs(s)))
-
-
 def main() -> None:
     print(f"{'valve Hz':>9}{'rate Hz':>9}{'dead cm3':>9}{'best worst-case zeta':>22}{'at K_F 1/N':>12}{'Td s':>8}")
     for vbw, rate, dead in VARIANTS:
@@ -54,7 +48,7 @@ def main() -> None:
         for kf in np.logspace(-6.5, -4.3, 14):
             for td in (0.0, 1e-3, 3e-3):
                 g = [replace(x, force_gain_per_n=kf, kd=x.kp * td) for x in g0]
-                z = min(least_damping(p, g) for p in pts)
+                z = min(least_damping(np.linalg.eigvals(closed_loop(p, g)[0]), p.dt_s) for p in pts)
                 best = max(best, (z, kf, td))
         print(f"{vbw:>9.0f}{rate:>9.0f}{dead * 1e6:>9.0f}{best[0]:>22.3f}{best[1]:>12.2e}{best[2]:>8.0e}")
 

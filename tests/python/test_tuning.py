@@ -96,7 +96,7 @@ def test_tuning_a_small_case_meets_its_constraints(tmp_path):
         bw = mid.bandwidth_hz[a]
         below = np.abs(reference_response(sys, a, [0.97 * bw, 1.03 * bw]))
         assert below[0] > 1 / np.sqrt(2) > below[1], (a, bw, below)
-    assert res.worst_bandwidth_hz > 6.0  # well above the detuned start (checked below)
+    assert res.worst_bandwidth_hz > 6.0  # a loose floor; the comparison with the start is the next line
     assert min(before.bandwidth_hz) < res.worst_bandwidth_hz
 
     # the gain file round-trips: Python reads back the tuned gains

@@ -122,10 +122,8 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
       const double kv = plant.valve_gain()(i);
       double x = (A1 * A1 + A2 * A2) * v / (kv * (A1 * r1 + A2 * r2));
       if (st.f_ff_valid) {
-        const CylinderParams& cy = plant.params().cylinder[i];
-        const double L = plant.stroke_m()(i);
-        const double xp = std::clamp(in.s_meas(i) - plant.retracted_length_m()(i), 0.0, L);
-        const double V1 = cy.dead_volume_cap_m3 + A1 * xp, V2 = cy.dead_volume_rod_m3 + A2 * (L - xp);
+        const Eigen::Vector2d V = plant.volumes(i, in.s_meas(i));  // cap, rod
+        const double V1 = V(0), V2 = V(1);
         const double f_dot = (ff - st.f_ff_prev(i)) / dt;
         x += f_dot / (sp.bulk_modulus_pa * kv * (A1 * r1 / V1 + A2 * r2 / V2));
       }

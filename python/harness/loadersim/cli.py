@@ -51,16 +51,6 @@ def cmd_demo(args: argparse.Namespace) -> int:
     return 0
 
 
-def cmd_sizing(args: argparse.Namespace) -> int:
-    """Sizing figures of the hydraulic plant for a configuration (docs/hydraulics.md)."""
-    from .settings import Config
-    from .sizing import report
-
-    cfg = Config.from_toml(args.config) if args.config else Config.default()
-    print(report(cfg))
-    return 0
-
-
 def _config(args: argparse.Namespace):
     from .settings import Config
 
@@ -68,6 +58,14 @@ def _config(args: argparse.Namespace):
     if getattr(args, "gains", None):
         cfg = cfg.with_gains(args.gains)
     return cfg
+
+
+def cmd_sizing(args: argparse.Namespace) -> int:
+    """Sizing figures of the hydraulic plant for a configuration (docs/hydraulics.md)."""
+    from .sizing import report
+
+    print(report(_config(args)))
+    return 0
 
 
 def cmd_tune(args: argparse.Namespace) -> int:

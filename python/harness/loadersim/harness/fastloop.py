@@ -24,6 +24,7 @@ import numpy as np
 from ..settings import Config
 from ..simulator import Simulator
 from .linear import _operating_point, _plant_at, compressibility_ff_scale, flow_ff_scale
+from .pid_model import pid_matrices
 
 __all__ = ["AxisGainVector", "PointModel", "closed_loop", "frequency_response"]
 
@@ -108,17 +109,6 @@ class PointModel:
         )
 
 
-def _pid(g: AxisGainVector, dt: float):
-    a = g.tau_s / (g.tau_s + dt)
-    c = g.kd / (g.tau_s + dt)
-    kit = g.ki * dt
-    A = np.array([[1.0, 0.0, 0.0], [0.0, a, c], [0.0, 0.0, 0.0]])
-    B = np.array([[kit, -kit, 0.0], [0.0, -c, 0.0], [0.0, 1.0, 0.0]])  # columns r, y, ff
-    C = np.array([1.0, a, c])
-    D = np.array([g.kp, -g.kp - c, 1.0])
-    return A, B, C, D
-
-
 def closed_loop(pm: PointModel, gains, feedforward: bool = False):
     """(A, B, C, D) of the discrete closed loop, inputs INPUTS, outputs OUTPUTS. `gains` is one
     AxisGainVector per axis; without `feedforward` the ṙ, r̈ columns and the ID term are zero."""
@@ -134,7 +124,8 @@ def closed_loop(pm: PointModel, gains, feedforward: bool = False):
     B[:nx, 6:8] = pm.Bd
     for i in range(2):
         g = gains[i]
-        Ap, Bp, Cp, Dp = _pid(g, pm.dt_s)
+        Ap, Bp, Cp, Dp = pid_matrices(g, pm.dt_s)
+        Cp, Dp = Cp[0], Dp[0]
         z = slice(iz + 3 * i, iz + 3 * i + 3)
         # ff_i as a row over the inputs: k_id·(K[i]·r + M[i]·r̈)
         ffw = np.zeros(len(INPUTS))

@@ -97,10 +97,10 @@ def measure_frequency_response(
     return freqs, gain, phase
 
 
-def first_crossing_hz(freqs_hz, gain, dbdrop: float = -3.0) -> float:
-    """First frequency where the gain falls below its low-frequency value times 10^(dbdrop/20), interpolated in
-    log-frequency and dB between the bracketing samples; inf if it never does within the data. The reference
-    level is the gain at the lowest frequency."""
+def first_crossing_hz(freqs_hz, gain, dbdrop: float = -3.0, reference_gain: float | None = None) -> float:
+    """First frequency where the gain falls below the reference times 10^(dbdrop/20), interpolated in
+    log-frequency and dB between the bracketing samples; inf if it never does within the data. The reference is
+    `reference_gain`, or, if None, the gain at the lowest frequency."""
     f = np.asarray(freqs_hz, dtype=float)
     g = np.asarray(gain, dtype=float)
     keep = np.isfinite(g)  # points the supervisor spoiled are left out
@@ -108,7 +108,7 @@ def first_crossing_hz(freqs_hz, gain, dbdrop: float = -3.0) -> float:
     if f.size == 0:
         return float("nan")
     g_db = 20 * np.log10(g)
-    level = g_db[0] + dbdrop
+    level = (g_db[0] if reference_gain is None else 20 * np.log10(reference_gain)) + dbdrop
     below = np.flatnonzero(g_db < level)
     if below.size == 0:
         return float("inf")

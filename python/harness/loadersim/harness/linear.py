@@ -64,7 +64,6 @@ def _plant_at(op):
     c, s0, M, K, p = op
     sup = c.hydraulics.supply
     PS, PT, beta = sup.supply_pressure_pa, sup.tank_pressure_pa, sup.bulk_modulus_pa
-    lo, hi = np.asarray(c.mechanism.end_stop_min_m), np.asarray(c.mechanism.end_stop_max_m)
     # layout: actuator i → xv 4i, ẋv 4i+1, p1 4i+2, p2 4i+3 ... with 2 actuators that is 0..7; s 8..9; ṡ 10..11
     n = 12
     A = np.zeros((n, n))
@@ -83,10 +82,7 @@ def _plant_at(op):
         kq2 = kv * (np.sqrt(PS - p2) + np.sqrt(p2 - PT)) / 2
         kc = 2 * v.null_leakage_m3ps_pa
         cil = cy.internal_leakage_m3ps_pa
-        x = s0[i] - lo[i]
-        L = hi[i] - lo[i]
-        V1 = cy.dead_volume_cap_m3 + A1 * x
-        V2 = cy.dead_volume_rod_m3 + A2 * (L - x)
+        V1, V2 = _volumes(c, s0, i)
         xv, xvd, ip1, ip2, isx, isd = 4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3, 8 + i, 10 + i
         A[xv, xvd] = 1.0
         A[xvd, xv] = -(wv**2)
@@ -112,38 +108,42 @@ def _plant_at(op):
     return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
 
 
+def _volumes(c: Config, s: np.ndarray, i: int) -> tuple[float, float]:
+    """Cap and rod chamber volumes of actuator i at the lengths s, m³ (as Plant::volumes inside the stroke)."""
+    cy = c.hydraulics.cylinder[i]
+    A1, A2 = _areas(c, i)
+    lo, hi = c.mechanism.end_stop_min_m[i], c.mechanism.end_stop_max_m[i]
+    x = s[i] - lo
+    return cy.dead_volume_cap_m3 + A1 * x, cy.dead_volume_rod_m3 + A2 * (hi - lo - x)
+
+
+def _land_roots(c: Config, p: np.ndarray, i: int) -> tuple[tuple[float, float], tuple[float, float]]:
+    """(√d1, √d2) of the cap and rod lands, as the C++ feed-forward takes them (floored at Δp_min), for
+    ṡ_ref ≥ 0 and for ṡ_ref < 0, at the pressures p (4)."""
+    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
+    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
+    p1, p2 = p[2 * i], p[2 * i + 1]
+    r = lambda d: float(np.sqrt(max(d, floor)))  # noqa: E731
+    return (r(PS - p1), r(p2 - PT)), (r(p1 - PT), r(PS - p2))
+
+
 def flow_ff_scale(c: Config, p: np.ndarray, i: int) -> float:
     """∂u_ff/∂ṡ_ref of the C++ flow feed-forward (u_ff = k_flow·ṡ·(A1² + A2²)/(Kv·(A1·√d1 + A2·√d2))) at the
     rest pressures p (4), per unit k_flow, averaged over both flow directions (the land drops d1, d2 switch with
     the sign of ṡ_ref), s/m."""
-    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
-    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
     A1, A2 = _areas(c, i)
-    p1, p2 = p[2 * i], p[2 * i + 1]
-    scale = 0.0
-    for d1, d2 in ((PS - p1, p2 - PT), (p1 - PT, PS - p2)):
-        kq = _valve_gain(c, i) * (A1 * np.sqrt(max(d1, floor)) + A2 * np.sqrt(max(d2, floor)))
-        scale += 0.5 * (A1**2 + A2**2) / kq
-    return float(scale)
+    kv = _valve_gain(c, i)
+    return float(sum(0.5 * (A1**2 + A2**2) / (kv * (A1 * r1 + A2 * r2)) for r1, r2 in _land_roots(c, p, i)))
 
 
 def compressibility_ff_scale(c: Config, p: np.ndarray, s0: np.ndarray, i: int) -> float:
     """∂u_ff/∂Ḟ_ff of the C++ flow feed-forward's compressibility part (u = k_flow·Ḟ_ff/(βe·Kv·(A1·√d1/V1 +
     A2·√d2/V2))) at the rest pressures p (4) and the chamber volumes at s0, per unit k_flow, averaged over both
     flow directions, 1/(N/s)."""
-    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
-    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
     A1, A2 = _areas(c, i)
-    cy = c.hydraulics.cylinder[i]
-    lo, hi = c.mechanism.end_stop_min_m[i], c.mechanism.end_stop_max_m[i]
-    x = min(max(s0[i] - lo, 0.0), hi - lo)
-    V1, V2 = cy.dead_volume_cap_m3 + A1 * x, cy.dead_volume_rod_m3 + A2 * (hi - lo - x)
-    p1, p2 = p[2 * i], p[2 * i + 1]
-    scale = 0.0
-    for d1, d2 in ((PS - p1, p2 - PT), (p1 - PT, PS - p2)):
-        k = A1 * np.sqrt(max(d1, floor)) / V1 + A2 * np.sqrt(max(d2, floor)) / V2
-        scale += 0.5 / (sup.bulk_modulus_pa * _valve_gain(c, i) * k)
-    return float(scale)
+    V1, V2 = _volumes(c, s0, i)
+    k = c.hydraulics.supply.bulk_modulus_pa * _valve_gain(c, i)
+    return float(sum(0.5 / (k * (A1 * r1 / V1 + A2 * r2 / V2)) for r1, r2 in _land_roots(c, p, i)))
 
 
 def linear_model(

@@ -72,12 +72,17 @@ def figures(S: list, T: list, poles_z: np.ndarray, dt_s: float) -> LoopMetrics:
         gm.append(g)
         ms.append(float(np.max(np.abs(Si))))
     peak_t = max(float(np.max(np.abs(Ti))) for Ti in T)
+    return LoopMetrics(pm, gm, ms, peak_t, least_damping(poles_z, dt_s))
+
+
+def least_damping(poles_z, dt_s: float) -> float:
+    """Smallest damping ratio of discrete poles, z → s = ln z / T; z = 0 (the delays, dead-beat) and |s| < 0.1
+    rad/s (the integrators' slow real poles) left out; inf if none remain."""
     z = np.asarray(poles_z, dtype=complex)
-    z = z[np.abs(z) > 1e-9]  # poles at z = 0 (the delays) are dead-beat: not a mode with a damping ratio
+    z = z[np.abs(z) > 1e-9]
     s = np.log(z) / dt_s
     keep = np.abs(s) > 0.1
-    zeta = float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
-    return LoopMetrics(pm, gm, ms, peak_t, zeta)
+    return float(np.min(-s[keep].real / np.abs(s[keep]))) if keep.any() else float("inf")
 
 
 def metric_freqs(dt_s: float, n_freqs: int = 600) -> np.ndarray:

@@ -31,10 +31,9 @@ def _check(gains, dt_s: float) -> tuple[float, float, float, float]:
     return kp, ki, kd, tau
 
 
-def pid_statespace(gains, dt_s: float):
-    """Discrete-time `control.StateSpace` (dt = dt_s) of the unsaturated PID: inputs (r, y, ff), output v."""
-    import control as ct
-
+def pid_matrices(gains, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray, np.ndarray]:
+    """(A (3, 3), B (3, 3), C (1, 3), D (1, 3)) of the unsaturated PID: state [I, D[k−1], y[k−1]], inputs
+    (r, y, ff), output v."""
     kp, ki, kd, tau = _check(gains, dt_s)
     a = tau / (tau + dt_s)
     c = kd / (tau + dt_s)
@@ -43,6 +42,14 @@ def pid_statespace(gains, dt_s: float):
     B = np.array([[kit, -kit, 0.0], [0.0, -c, 0.0], [0.0, 1.0, 0.0]])
     C = np.array([[1.0, a, c]])
     D = np.array([[kp, -kp - c, 1.0]])
+    return A, B, C, D
+
+
+def pid_statespace(gains, dt_s: float):
+    """Discrete-time `control.StateSpace` (dt = dt_s) of the unsaturated PID: inputs (r, y, ff), output v."""
+    import control as ct
+
+    A, B, C, D = pid_matrices(gains, dt_s)
     return ct.ss(A, B, C, D, dt_s, inputs=["r", "y", "ff"], outputs=["v"], states=["I", "D_prev", "y_prev"])
 
 

@@ -40,6 +40,7 @@ import numpy as np
 
 from ..settings import Config
 from .fastloop import INPUTS, OUTPUTS, AxisGainVector, PointModel, closed_loop, frequency_response
+from .frequency import first_crossing_hz
 from .grid import operating_poses
 from .margins import LoopMetrics, figures, metric_freqs
 
@@ -111,19 +112,6 @@ _T_PAIRS = [(OUTPUTS.index(f"s{a}"), INPUTS.index(f"r{a}")) for a in ("1", "4")]
 _BW_HZ = np.logspace(np.log10(0.5), np.log10(100.0), 160)
 
 
-def _first_crossing(f_hz: np.ndarray, mag: np.ndarray, level: float = 1 / np.sqrt(2)) -> float:
-    below = np.flatnonzero(mag < level)
-    if below.size == 0:
-        return float("inf")
-    k = below[0]
-    if k == 0:
-        return float(f_hz[0])
-    # interpolate in log f against dB
-    a, b = 20 * np.log10(mag[k - 1]), 20 * np.log10(mag[k])
-    t = (20 * np.log10(level) - a) / (b - a)
-    return float(10 ** (np.log10(f_hz[k - 1]) + t * (np.log10(f_hz[k]) - np.log10(f_hz[k - 1]))))
-
-
 def evaluate(pm: PointModel, gains, n_freqs: int = 600, constraints: Constraints = Constraints()) -> PointFigures:
     """The figures of the linear loop at one point with the given gains (one AxisGainVector per axis)."""
     sys_fb = closed_loop(pm, gains, feedforward=False)
@@ -133,7 +121,7 @@ def evaluate(pm: PointModel, gains, n_freqs: int = 600, constraints: Constraints
     T = [H[:, o, i] for o, i in _T_PAIRS]
     m = figures(S, T, np.linalg.eigvals(sys_fb[0]), pm.dt_s)
     Hb = frequency_response(sys_fb, 2 * np.pi * _BW_HZ, pm.dt_s, inputs=[0, 1], outputs=[0, 1])
-    bw = [_first_crossing(_BW_HZ, np.abs(Hb[:, a, a])) for a in range(2)]
+    bw = [first_crossing_hz(_BW_HZ, np.abs(Hb[:, a, a]), reference_gain=1.0) for a in range(2)]  # T(0) = 1
     return PointFigures(
         pm.name,
         float(np.degrees(pm.pose[0])),
