@@ -12,6 +12,7 @@ add_executable(loadersim_tests
   cpp/test_pid.cpp
   cpp/test_closed_loop.cpp
   cpp/test_supervisor.cpp
+  cpp/test_governor.cpp
 )
 target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim::plant loadersim::controller loadersim::sim GTest::gtest GTest::gtest_main loadersim_warnings)
 gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <string>
 
+#include "loadersim/controller/governor.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
 #include "loadersim/sim/simulator.hpp"
 
@@ -256,6 +257,59 @@ PYBIND11_MODULE(_core, mod) {
                return st;
              });
            })
+      .def(
+          "integrate_inverse_velocity",
+          [](Model& m, const Vector2& s0, const Array& w, double dt, const std::string& frame) {
+            // s(t) from s0 under the prescribed platform rates (omega_x, omega_y) of (3.3): classical RK4 per
+            // step, the rates linear between samples. Returns (s (N, 2), s_dot (N, 2)); s_dot[k] = (3.3) at s[k].
+            const Frame f = frame_of(frame);
+            if (!s0.allFinite()) throw py::value_error("s0 must be finite");
+            if (!(std::isfinite(dt) && dt > 0)) throw py::value_error("dt_s must be positive");
+            if (w.ndim() != 2 || w.shape(1) != 2) throw py::value_error("omega_xy must have shape (N, 2)");
+            const py::ssize_t n = w.shape(0);
+            const double* wp = rows(w, n, 2, "omega_xy");
+            Array s({n, py::ssize_t{2}}), sd({n, py::ssize_t{2}});
+            double* ps = s.mutable_data();
+            double* pd = sd.mutable_data();
+            py::ssize_t bad = -1;
+            Status bad_st = Status::kOk;
+            Vector2 bad_s = s0;
+            {
+              py::gil_scoped_release release;
+              MechanismData data;
+              Vector2 x = s0;
+              auto rate = [&](const Vector2& at, const Vector2& om, Vector2& out) {
+                const Status st = inverse_velocity(m.model, data, at, om, f);
+                out = data.s_dot;
+                return st;
+              };
+              for (py::ssize_t k = 0; k < n && bad < 0; ++k) {
+                ps[2 * k] = x.x(), ps[2 * k + 1] = x.y();
+                const Vector2 w0 = v2(wp + 2 * k);
+                const Vector2 w1 = k + 1 < n ? v2(wp + 2 * (k + 1)) : w0;
+                const Vector2 wm = 0.5 * (w0 + w1);
+                Vector2 k1, k2, k3, k4;
+                Status st = rate(x, w0, k1);
+                pd[2 * k] = k1.x(), pd[2 * k + 1] = k1.y();
+                if (st == Status::kOk) st = rate(x + 0.5 * dt * k1, wm, k2);
+                if (st == Status::kOk) st = rate(x + 0.5 * dt * k2, wm, k3);
+                if (st == Status::kOk) st = rate(x + dt * k3, w1, k4);
+                if (st != Status::kOk) {
+                  bad = k, bad_st = st, bad_s = x;
+                  break;
+                }
+                x += dt / 6.0 * (k1 + 2.0 * k2 + 2.0 * k3 + k4);
+              }
+            }
+            if (bad >= 0) {
+              std::ostringstream o;
+              o.precision(10);
+              o << "sample " << bad << " (s = [" << bad_s.x() << ", " << bad_s.y() << "] m): " << to_string(bad_st);
+              throw py::value_error(o.str());
+            }
+            return py::make_tuple(s, sd);
+          },
+          py::arg("s0"), py::arg("omega_xy"), py::arg("dt_s"), py::arg("frame") = "platform")
       .def("inverse_dynamics",
            [](Model& m, const Array& s, const Array& sd, const Array& sdd) {
              const double* a = rows(sd, count(s), 2, "s_dot");
@@ -445,6 +499,53 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("stuck_valve_min", &SupervisorParams::stuck_valve_min)
       .def_readwrite("overrun_budget_s", &SupervisorParams::overrun_budget_s);
 
+  mod.def(
+      "govern_reference",
+      [](const Array& s_d, const Array& v_d, const Array& a_d, const Vector2& s_min, const Vector2& s_max,
+         const Vector2& v_max, const Vector2& a_max, double dt) {
+        // The supervisor's pass-through governor (governor.hpp) over a whole reference, both axes. It starts on
+        // the first sample, passing it through, when that sample is inside the limits; otherwise at rest on it
+        // (clamped into the stroke), governing. Returns (s, v, a (N, 2), acted (N, 2) GovernorActed masks).
+        const py::ssize_t n = count(s_d);
+        const double* ps = rows(s_d, n, 2, "s_d");
+        const double* pv = rows(v_d, n, 2, "v_d");
+        const double* pa = rows(a_d, n, 2, "a_d");
+        if (!(std::isfinite(dt) && dt > 0)) throw py::value_error("dt_s must be positive");
+        for (int i = 0; i < 2; ++i)
+          if (!(s_min(i) < s_max(i) && v_max(i) > 0 && a_max(i) > 0))
+            throw py::value_error("governor limits of axis " + std::to_string(i) +
+                                  ": need s_min < s_max and positive v_max, a_max");
+        Array s({n, py::ssize_t{2}}), v({n, py::ssize_t{2}}), a({n, py::ssize_t{2}});
+        py::array_t<std::int32_t> acted({n, py::ssize_t{2}});
+        double *os = s.mutable_data(), *ov = v.mutable_data(), *oa = a.mutable_data();
+        std::int32_t* oc = acted.mutable_data();
+        {
+          py::gil_scoped_release release;
+          for (int i = 0; i < 2; ++i) {
+            const GovernorLimits lim{s_min(i), s_max(i), v_max(i), a_max(i)};
+            const bool inside = ps[i] >= s_min(i) && ps[i] <= s_max(i) && std::abs(pv[i]) <= v_max(i) &&
+                                std::abs(pa[i]) <= a_max(i);
+            TrackState st = inside ? TrackState{ps[i], pv[i], pa[i], true}
+                                   : TrackState{std::clamp(ps[i], s_min(i), s_max(i)), 0.0, 0.0, false};
+            os[i] = st.s, ov[i] = st.v, oa[i] = st.a;
+            const bool out_s = ps[i] < s_min(i) || ps[i] > s_max(i);
+            oc[i] = inside ? 0
+                           : kGoverning | (out_s ? kGovernedPosition : 0) |
+                                 (std::abs(pv[i]) > v_max(i) ? kGovernedVelocity : 0) |
+                                 (std::abs(pa[i]) > a_max(i) ? kGovernedAcceleration : 0);
+            for (py::ssize_t k = 1; k < n; ++k) {
+              const py::ssize_t j = 2 * k + i;
+              oc[j] = track_reference(st, ps[j], pv[j], pa[j], lim, dt);
+              os[j] = st.s, ov[j] = st.v, oa[j] = st.a;
+            }
+          }
+        }
+        return py::make_tuple(s, v, a, acted);
+      },
+      py::arg("s_d"), py::arg("v_d"), py::arg("a_d"), py::arg("s_min"), py::arg("s_max"), py::arg("v_max"),
+      py::arg("a_max"), py::arg("dt_s"),
+      "Pass-through reference governor (cpp/controller/governor.hpp) over N samples of both axes.");
+
   py::class_<Simulator>(mod, "SimulatorCore", "Plant, controller, supervisor and sensors, validated together.")
       .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp, const ControllerParams& cp,
                        const SensorParams& sp, const SimulationParams& simp, const SupervisorParams& supp) {
@@ -460,6 +561,8 @@ PYBIND11_MODULE(_core, mod) {
       }))
       .def_property_readonly("dt_s", [](const Simulator& s) { return s.controller().dt_s(); })
       .def_property_readonly("park_lengths", [](const Simulator& s) { return s.supervisor().park_lengths(); })
+      .def_property_readonly("supervisor_params", [](const Simulator& s) { return s.supervisor().params(); },
+                             "The supervisor's parameters as validated (soft limits resolved from the workspace)")
       .def("run",
            [](const Simulator& sim, const Array& s_ref, const Array& sd, const Array& sdd, const std::string& start) {
              const py::ssize_t n = count(s_ref);
@@ -475,7 +578,7 @@ PYBIND11_MODULE(_core, mod) {
              }
              Array s({n, py::ssize_t(2)}), sdot({n, py::ssize_t(2)}), sm({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}),
                  fd({n, py::ssize_t(2)}), valve({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n),
-                 roll(n), pitch(n), applied({n, py::ssize_t(2)});
+                 flow(n), roll(n), pitch(n), applied({n, py::ssize_t(2)});
              py::array_t<std::uint8_t> state(n);
              py::array_t<std::uint32_t> faults(n);
              SimulationLog log;
@@ -487,6 +590,7 @@ PYBIND11_MODULE(_core, mod) {
              log.valve = valve.mutable_data();
              log.pressure = pressure.mutable_data();
              log.supply_power = power.mutable_data();
+             log.supply_flow = flow.mutable_data();
              log.roll = roll.mutable_data();
              log.pitch = pitch.mutable_data();
              log.s_ref_applied = applied.mutable_data();
@@ -504,7 +608,8 @@ PYBIND11_MODULE(_core, mod) {
                                    log.s_ref_applied})
                    std::fill(p + 2 * failed, p + 2 * n, nan);
                  std::fill(log.pressure + 4 * failed, log.pressure + 4 * n, nan);
-                 for (double* p : {log.supply_power, log.roll, log.pitch}) std::fill(p + failed, p + n, nan);
+                 for (double* p : {log.supply_power, log.supply_flow, log.roll, log.pitch})
+                   std::fill(p + failed, p + n, nan);
                }
              }
              py::dict out;
@@ -516,6 +621,7 @@ PYBIND11_MODULE(_core, mod) {
              out["valve"] = valve;
              out["pressure"] = pressure;
              out["supply_power"] = power;
+             out["supply_flow"] = flow;
              out["roll"] = roll;
              out["pitch"] = pitch;
              out["s_ref_applied"] = applied;

@@ -363,7 +363,8 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
     else if (key == "sensors") ok = r.sensors(*t);
     else if (key == "supervisor") ok = r.supervisor(*t);
     else if (key == "simulation") ok = r.simulation(*t);
-    else ok = r.fail(v, key, "unknown section (known: controller, hydraulics, mechanism, sensors, simulation, supervisor)");
+    else if (key == "plan") ok = true;  // the motion planner's section, read by the Python harness (planner.py)
+    else ok = r.fail(v, key, "unknown section (known: controller, hydraulics, mechanism, plan, sensors, simulation, supervisor)");
     if (!ok) {
       error = r.error;
       return false;

@@ -1,4 +1,4 @@
-"""The README's first command: `loadersim demo` prints the workspace table and writes its files."""
+"""The README's first command, `loadersim demo` (the main job), and `loadersim workspace`."""
 
 import csv
 import json
@@ -10,8 +10,8 @@ import pytest
 from loadersim.cli import main
 
 
-def test_demo_writes_table_and_drawing(tmp_path, capsys):
-    assert main(["demo", "--out", str(tmp_path)]) == 0
+def test_workspace_writes_table_and_drawing(tmp_path, capsys):
+    assert main(["workspace", "--out", str(tmp_path)]) == 0
     out = capsys.readouterr().out
     assert "corner +-" in out and "workspace needs s1 in [0.4584, 0.5576] m" in out
     rows = list(csv.DictReader(open(tmp_path / "workspace.csv")))
@@ -36,3 +36,52 @@ def test_demo_reports_a_bad_config_and_exits_non_zero(tmp_path, capsys):
 def test_console_script_help():
     r = subprocess.run([sys.executable, "-m", "loadersim.cli", "--help"], capture_output=True, text=True)
     assert r.returncode == 0 and "demo" in r.stdout
+
+
+def test_demo_runs_the_main_job_end_to_end_on_a_short_drive_and_writes_every_report_file(tmp_path, capsys):
+    from loadersim.report import REPORT_FILES
+
+    out = tmp_path / "demo"
+    assert main(["demo", "--duration", "8", "--seed", "3", "--out", str(out), "--quiet"]) == 0
+    table = capsys.readouterr().out
+    for row in ("tracking error RMS", "peak force", "η at f_gr = 7 Hz", "feedback-alone −3 dB", "supervisor:"):
+        assert row in table
+    for name in REPORT_FILES:
+        f = out / name
+        assert f.is_file() and f.stat().st_size > 200, name
+        if name.endswith(".png"):
+            assert f.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n", name
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["meta"]["seed"] == 3 and len(doc["meta"]["config_sha256_16"]) == 16
+    assert doc["meta"]["version"] and doc["meta"]["f_gr_hz"] == 8.0
+    assert doc["figures"]["status"] == "ok"
+    page = (out / "report.html").read_text()
+    for fig in (n for n in REPORT_FILES if n.endswith(".png")):
+        assert f"src='{fig}'" in page
+    # the time series CSV says its rate, and has one row per 20 plan samples
+    with open(out / "timeseries.csv") as fh:
+        assert fh.readline().startswith("# every 20th sample of the 2000 Hz plan")
+        rows = list(csv.reader(fh))
+    assert len(rows) - 1 == (doc["meta"]["duration_s"] + 1.0) * 100 + 1
+
+
+def test_demo_runs_on_a_log(tmp_path, capsys):
+    import numpy as np
+
+    t = np.arange(0, 6.0, 0.005)
+    wx = 0.3 * np.sin(2 * np.pi * 1.5 * t)
+    wy = 0.2 * np.sin(2 * np.pi * 2.5 * t)
+    log = tmp_path / "log.csv"
+    with open(log, "w") as fh:
+        fh.write("t,omega_x,omega_y,omega_z,accel_x,accel_y,accel_z\n")
+        for row in zip(t, np.degrees(wx), np.degrees(wy), 0 * t, 0 * t, 0 * t, 1 + 0 * t, strict=True):
+            fh.write(",".join(f"{v:.6f}" for v in row) + "\n")
+    out = tmp_path / "o"
+    args = ["demo", "--ride", str(log), "--units", "omega=deg/s,accel=g", "--out", str(out), "--quiet"]
+    assert main([*args, "--imu-point", "0.9,0,1.0"]) == 0
+    doc = json.loads((out / "summary.json").read_text())
+    assert doc["meta"]["ride"].endswith("log.csv") and doc["ride"]["max_abs_omega_x_radps"] == pytest.approx(
+        0.3, rel=0.01
+    )
+    assert main(args) == 2
+    assert "--imu-point x,y,z" in capsys.readouterr().err

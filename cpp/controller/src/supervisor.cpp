@@ -1,5 +1,7 @@
 #include "loadersim/controller/supervisor.hpp"
 
+#include "loadersim/controller/governor.hpp"
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -96,36 +98,6 @@ namespace {
 
 // Parks and engage ramps are slow, smooth moves: a gentle governor, so that its jerk limit never fights it.
 constexpr double kSlowGovernorHz = 3.0;
-
-// Second-order reference governor for one axis: follows (s_d, v_d, a_d) with |v| ≤ vmax, |a| ≤ amax, inside
-// [smin, smax] with room to brake at amax before either limit. Returns a bit mask of the limits that acted
-// (1 position, 2 velocity, 4 acceleration).
-int govern(double& s, double& v, double& a_out, double s_d, double v_d, double a_d, double vmax, double amax,
-           double smin, double smax, double dt, double a_prev = 0.0, double jmax = 0.0,
-           double bandwidth_hz = 25.0) noexcept {
-  int acted = 0;
-  if (s_d > smax) s_d = smax, v_d = std::min(v_d, 0.0), a_d = 0, acted |= 1;
-  if (s_d < smin) s_d = smin, v_d = std::max(v_d, 0.0), a_d = 0, acted |= 1;
-  const double w = 2.0 * 3.141592653589793 * bandwidth_hz;  // the governor's own tracking bandwidth
-  double a = a_d + 2.0 * 0.9 * w * (v_d - v) + w * w * (s_d - s);
-  if (a > amax) a = amax, acted |= 4;
-  if (a < -amax) a = -amax, acted |= 4;
-  if (jmax > 0) a = std::clamp(a, a_prev - jmax * dt, a_prev + jmax * dt);  // smooth starts of a park or ramp
-  // Velocity envelope: |v| ≤ vmax, and room to brake at amax before either limit, judged at the predicted next
-  // position so that braking starts in time. The acceleration that reaches the envelope is bounded by amax
-  // too: when braking is needed it is −amax, never a jump.
-  const double s_next = s + v * dt;
-  const double up = std::min(vmax, std::sqrt(2.0 * amax * std::max(smax - s_next, 0.0)));
-  const double down = std::max(-vmax, -std::sqrt(2.0 * amax * std::max(s_next - smin, 0.0)));
-  if (v + a * dt > up) a = std::max((up - v) / dt, -amax), acted |= 2;
-  if (v + a * dt < down) a = std::min((down - v) / dt, amax), acted |= 2;
-  const double vn = v + a * dt;
-  const double sn = std::clamp(s + 0.5 * (v + vn) * dt, smin, smax);
-  a_out = (vn - v) / dt;
-  s = sn;
-  v = vn;
-  return acted;
-}
 
 }  // namespace
 
@@ -244,31 +216,20 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     if (next == MotionState::kEngaged) {
       // Pass the reference through untouched while it is inside every limit; the governor takes over only
       // while a limit binds, and hands back once it has caught up with the reference again.
-      const double vmax = p.velocity_limit_mps(i), amax = p.accel_limit_mps2(i);
-      const double room_up = std::sqrt(2.0 * amax * std::max(smax - s_d(i), 0.0));
-      const double room_down = std::sqrt(2.0 * amax * std::max(s_d(i) - smin, 0.0));
-      // ...and only if its position follows from the last applied one (a step that the caller's ṡ, s̈ do
-      // not explain is not passed on)
-      const double predicted = s + v * dt;
-      const bool consistent = std::abs(s_d(i) - predicted) <= 0.5 * amax * dt * dt + 1e-7;
-      const bool inside = s_d(i) >= smin && s_d(i) <= smax && std::abs(v_d(i)) <= vmax && std::abs(a_d(i)) <= amax &&
-                          v_d(i) <= room_up && -v_d(i) <= room_down && (consistent || !st.tracking[i]);
-      if (inside && st.tracking[i]) {
-        s = s_d(i), v = v_d(i), a = a_d(i);
-      } else {
-        const int acted = govern(s, v, a, s_d(i), v_d(i), a_d(i), vmax, amax, smin, smax, dt);
-        if (acted & 1) ++rep.clamp_position[i];
-        if (acted & 2) ++rep.clamp_velocity[i];
-        if (acted & 4) ++rep.clamp_acceleration[i];
-        if (st.tracking[i] && !consistent) ++rep.clamp_velocity[i];  // a jump in the reference, governed
-        st.tracking[i] = inside && std::abs(s - s_d(i)) < 1e-6 && std::abs(v - v_d(i)) < 1e-4;
-      }
+      const GovernorLimits lim{smin, smax, p.velocity_limit_mps(i), p.accel_limit_mps2(i)};
+      TrackState ts{s, v, 0.0, st.tracking[i]};
+      const int acted = track_reference(ts, s_d(i), v_d(i), a_d(i), lim, dt);
+      if (acted & kGovernedPosition) ++rep.clamp_position[i];
+      if (acted & kGovernedVelocity) ++rep.clamp_velocity[i];
+      if (acted & kGovernedJump) ++rep.clamp_velocity[i];  // a jump in the reference, governed
+      if (acted & kGovernedAcceleration) ++rep.clamp_acceleration[i];
+      s = ts.s, v = ts.v, a = ts.a;
+      st.tracking[i] = ts.tracking;
     } else if (next == MotionState::kEngaging) {
       const bool ramp = st.time_in_state_s >= p.engage_pressure_time_s;
       govern(s, v, a, ramp ? std::clamp(s_d(i), smin, smax) : s, ramp ? v_d(i) : 0.0, ramp ? a_d(i) : 0.0,
-             p.engage_speed_mps,
-             sup.park_accel_mps2()(i), smin, smax, dt,
-             st.ref_a(i), p.park_jerk_mps3, kSlowGovernorHz);
+             GovernorLimits{smin, smax, p.engage_speed_mps, sup.park_accel_mps2()(i)}, dt, st.ref_a(i),
+             p.park_jerk_mps3, kSlowGovernorHz);
     } else {  // PARKING, PARKED: to the park lengths, within the park acceleration, jerk and velocity
       // The park brakes at its gentle rate unless the platform is moving towards an end stop too fast to stop
       // short of its cushion (less 5 mm) at that rate: then it brakes as hard as that needs, up to the
@@ -282,8 +243,9 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
       const double amax = std::clamp(needed * 1.2, sup.park_accel_mps2()(i),
                                      std::max(sup.park_accel_mps2()(i), p.accel_limit_mps2(i)));
       const double jmax = amax > sup.park_accel_mps2()(i) ? 0.0 : p.park_jerk_mps3;  // hard braking: no jerk limit
-      govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0, std::max(p.park_velocity_mps, std::abs(v)), amax, lo, hi, dt,
-             st.ref_a(i), jmax, kSlowGovernorHz);
+      govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0,
+             GovernorLimits{lo, hi, std::max(p.park_velocity_mps, std::abs(v)), amax}, dt, st.ref_a(i), jmax,
+             kSlowGovernorHz);
     }
     st.ref_s(i) = s;
     st.ref_v(i) = v;

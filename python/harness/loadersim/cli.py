@@ -17,8 +17,9 @@ def _mechanism(config: str | None) -> Mechanism:
     return Mechanism.from_toml(config) if config else Mechanism.default()
 
 
-def cmd_demo(args: argparse.Namespace) -> int:
-    """Main job on the embedded default. For now: the workspace table and a drawing of the extremes."""
+def cmd_workspace(args: argparse.Namespace) -> int:
+    """The workspace table (lengths, sway, mass matrix, static force at the middle, corners and edges) and a
+    drawing of the middle and the corners."""
     from .drawing import draw_poses
     from .workspace import format_table, rows_as_dicts, workspace_poses, workspace_table
 
@@ -48,6 +49,70 @@ def cmd_demo(args: argparse.Namespace) -> int:
     poses = [p for p in workspace_poses(mech) if p[0] == "middle" or p[0].startswith("corner")]
     png = draw_poses(mech, poses, out / "mechanism.png")
     print(f"\nwrote {out / 'workspace.csv'}, {out / 'workspace.json'}, {png}")
+    return 0
+
+
+def _parse_units(text: str | None) -> dict | None:
+    if not text:
+        return None
+    out = {}
+    for item in text.split(","):
+        key, sep, value = item.partition("=")
+        if not sep:
+            raise ValueError(f"--units: expected key=value pairs like omega=deg/s,accel=g, got {item!r}")
+        out[key.strip()] = value.strip()
+    return out
+
+
+def _parse_point(text: str | None) -> list[float] | None:
+    if not text:
+        return None
+    try:
+        v = [float(x) for x in text.split(",")]
+    except ValueError:
+        v = []
+    if len(v) != 3:
+        raise ValueError(f"--imu-point: expected x,y,z in m (loader frame), got {text!r}")
+    return v
+
+
+def cmd_demo(args: argparse.Namespace) -> int:
+    """The main job: ride (synthetic, or --ride CSV) → plan at f_gr → closed loop → study → report."""
+    from . import ride as rides
+    from .job import run_job
+    from .report import summary_table, write_report
+    from .simulator import Simulator
+
+    cfg = _config(args)
+    Simulator(cfg)  # validates every section first; errors name file:line and field
+    cfg.plan.validate()
+    if args.ride:
+        if not args.imu_point:
+            raise ValueError("--imu-point x,y,z (the IMU's position in the loader frame, m) is required with --ride")
+        kw = {}
+        if args.units:
+            kw["units"] = _parse_units(args.units)
+        kw["imu_point_m"] = _parse_point(args.imu_point)
+        ride = rides.read_csv(args.ride, **kw)
+        for w in ride.warnings:
+            print(f"loadersim: ride repaired: {w}", file=sys.stderr)
+        if args.duration is not None and args.duration < ride.duration_s:
+            ride = ride.resample(ride.rate_hz, duration_s=args.duration)
+        seed = None
+    else:
+        kw = {} if args.seed is None else {"seed": args.seed}
+        ride = rides.synthetic(args.duration if args.duration is not None else 120.0, **kw)
+        seed = ride.meta.get("seed", args.seed)
+    f_gr = None if args.fgr <= 0 else args.fgr
+    print(
+        f"loadersim {__version__}: {ride.source}, {ride.duration_s:.1f} s → plan (f_gr = {f_gr} Hz) → closed loop "
+        f"→ study → report in {args.out}  [{cfg.source}]",
+        file=sys.stderr,
+    )
+    job = run_job(ride, cfg, f_gr, progress=not args.quiet, seed=seed)
+    files = write_report(job, args.out)
+    print(summary_table(job))
+    print(f"\nreport: {files['report.html']} ({len(files)} files); whole run {job.meta['timings']['total_s']:.1f} s")
     return 0
 
 
@@ -143,10 +208,24 @@ def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
-    demo = sub.add_parser("demo", help="run the main job on the embedded default (workspace table + drawing)")
+    demo = sub.add_parser(
+        "demo", help="the main job: ride → plan → closed loop → paper's study → report (synthetic ride by default)"
+    )
     demo.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    demo.add_argument("--gains", help="a gain file ([controller] only, e.g. from loadersim tune) laid over the config")
+    demo.add_argument("--ride", help="an IMU log (CSV, docs/ride-log.md) instead of the synthetic ride")
+    demo.add_argument("--units", help="units of the log, e.g. omega=deg/s,accel=g,t=ms,angle=deg")
+    demo.add_argument("--imu-point", help="the IMU's position in the loader frame, x,y,z in m")
+    demo.add_argument("--fgr", type=float, default=8.0, help="low-pass limit f_gr, Hz (0: none; default 8)")
+    demo.add_argument("--duration", type=float, help="seconds of ride (synthetic default 120; a log is cut)")
+    demo.add_argument("--seed", type=int, help="seed of the synthetic ride (default: the calibrated drive's)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
+    demo.add_argument("--quiet", action="store_true", help="no progress bar")
     demo.set_defaults(func=cmd_demo)
+    ws = sub.add_parser("workspace", help="print the workspace table and draw the mechanism at the corners")
+    ws.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    ws.add_argument("--out", default="out/workspace", help="output folder (default: out/workspace)")
+    ws.set_defaults(func=cmd_workspace)
     sizing = sub.add_parser("sizing", help="print the plant sizing figures (demands, capability, frequencies)")
     sizing.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
     sizing.set_defaults(func=cmd_sizing)
@@ -178,6 +257,9 @@ def main(argv: list[str] | None = None) -> int:
     except (ConfigFileError, ValueError) as e:
         print(f"loadersim: error: {e}", file=sys.stderr)
         return 2
+    except RuntimeError as e:  # the closed loop stopped (the supervisor's status says why)
+        print(f"loadersim: error: {e}", file=sys.stderr)
+        return 3
 
 
 if __name__ == "__main__":

@@ -16,7 +16,46 @@ import numpy as np
 from . import _core
 from .config import ConfigFileError, mechanism_params_from_dict, read_toml
 
-__all__ = ["Config"]
+__all__ = ["Config", "PlanSettings"]
+
+
+@dataclass
+class PlanSettings:
+    """The ``[plan]`` section: how the loader's motion becomes the platform's reference (planner.py,
+    docs/planning.md). Read by the Python planner only; the controller binary skips the section."""
+
+    f_gr_hz: float = 8.0  # low-pass cut-off on omega_x, omega_y (paper §5); 0 = no low-pass
+    filter_order: int = 2  # Butterworth order
+    zero_phase: bool = False  # offline option: forward-backward filtering (no lag, not real-time)
+    drift_hz: float = 0.02  # first-order high-pass on the rates before integration: removes only the slow drift
+    washout_hz: float = 0.005  # reference layer: first-order high-pass of roll and pitch back to the middle; 0 = off
+    roll_scale: float = 1.0  # reference layer: motion scaling of roll about the middle
+    pitch_scale: float = 1.0  # ... and of pitch
+    velocity_fraction: float = 0.9  # planner's velocity limit as a fraction of supervisor.velocity_limit_mps
+    accel_fraction: float = 0.9  # planner's acceleration limit as a fraction of supervisor.accel_limit_mps2
+    lead_in_s: float = 1.0  # the servo holds the middle this long before the ride starts (engaged, at rest)
+
+    def validate(self, where: str = "plan") -> None:
+        def bad(key, why):
+            raise ConfigFileError(f"{where}.{key}: {why}, got {getattr(self, key)!r}")
+
+        if not (np.isfinite(self.f_gr_hz) and self.f_gr_hz >= 0):
+            bad("f_gr_hz", "must be finite and >= 0 (0: no low-pass)")
+        if not 1 <= self.filter_order <= 8:
+            bad("filter_order", "must be 1..8")
+        if not (np.isfinite(self.drift_hz) and 0 < self.drift_hz < 1):
+            bad("drift_hz", "must be in (0, 1) Hz: only the slow drift is removed")
+        if not (np.isfinite(self.washout_hz) and 0 <= self.washout_hz < 2):
+            bad("washout_hz", "must be in [0, 2) Hz")
+        for key in ("roll_scale", "pitch_scale"):
+            if not (np.isfinite(getattr(self, key)) and 0 < getattr(self, key) <= 2):
+                bad(key, "must be in (0, 2]")
+        for key in ("velocity_fraction", "accel_fraction"):
+            if not (np.isfinite(getattr(self, key)) and 0 < getattr(self, key) <= 1):
+                bad(key, "must be in (0, 1]: the planner stays inside the supervisor's limits")
+        if not (np.isfinite(self.lead_in_s) and 0 <= self.lead_in_s <= 60):
+            bad("lead_in_s", "must be in [0, 60] s")
+
 
 _ACT = ("actuator1", "actuator4")
 
@@ -80,6 +119,18 @@ _SENSORS = [
     ("pressure_resolution_pa", "pressure_resolution_pa", "f"),
     ("pressure_noise_pa", "pressure_noise_pa", "f"),
     ("pressure_offset_pa", "pressure_offset_pa", "v4"),
+]
+_PLAN = [
+    ("f_gr_hz", "f_gr_hz", "f"),
+    ("filter_order", "filter_order", "i"),
+    ("zero_phase", "zero_phase", "b"),
+    ("drift_hz", "drift_hz", "f"),
+    ("washout_hz", "washout_hz", "f"),
+    ("roll_scale", "roll_scale", "f"),
+    ("pitch_scale", "pitch_scale", "f"),
+    ("velocity_fraction", "velocity_fraction", "f"),
+    ("accel_fraction", "accel_fraction", "f"),
+    ("lead_in_s", "lead_in_s", "f"),
 ]
 _SIMULATION = [
     ("plant_substeps", "plant_substeps", "i"),
@@ -177,6 +228,7 @@ class Config:
     controller: _core.ControllerParams = field(default_factory=_core.ControllerParams.defaults)
     supervisor: _core.SupervisorParams = field(default_factory=_core.SupervisorParams)
     simulation: _core.SimulationParams = field(default_factory=_core.SimulationParams)
+    plan: PlanSettings = field(default_factory=PlanSettings)
     source: str = "embedded default"
 
     @classmethod
@@ -187,7 +239,7 @@ class Config:
     def from_dict(cls, doc: dict, source: str = "dict") -> Config:
         """Build from a parsed document; form errors raise ConfigFileError naming the field."""
         cfg = cls(source=source)
-        known = {"mechanism", "hydraulics", "sensors", "controller", "supervisor", "simulation"}
+        known = {"mechanism", "hydraulics", "sensors", "controller", "supervisor", "simulation", "plan"}
         for key in doc:
             if key not in known:
                 raise ConfigFileError(f"{key}: unknown section (known: {', '.join(sorted(known))})")
@@ -249,6 +301,9 @@ class Config:
         _apply(self.sensors, _sub(doc, "sensors", ""), _SENSORS, "sensors")
         _apply(self.supervisor, _sub(doc, "supervisor", ""), _SUPERVISOR, "supervisor")
         _apply(self.simulation, _sub(doc, "simulation", ""), _SIMULATION, "simulation")
+        if "plan" in doc:
+            _apply(self.plan, _sub(doc, "plan", ""), _PLAN, "plan")
+            self.plan.validate()
 
     def to_dict(self) -> dict:
         """The configuration as a TOML-ready dict (every key written, units in the names)."""
@@ -270,6 +325,7 @@ class Config:
             "controller": c,
             "supervisor": _dump(self.supervisor, _SUPERVISOR),
             "simulation": _dump(self.simulation, _SIMULATION),
+            "plan": _dump(self.plan, _PLAN),
         }
 
     def to_toml(self, path: str | PathLike) -> Path:

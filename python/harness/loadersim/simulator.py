@@ -22,6 +22,7 @@ STATES = ("OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD")
 class SimulationResult:
     t: np.ndarray  # (N,) s
     s: np.ndarray  # (N, 2) actual lengths, m
+    s_dot: np.ndarray  # (N, 2) actual velocities, m/s
     s_measured: np.ndarray  # (N, 2) m
     s_ref: np.ndarray  # (N, 2) the reference as given, m
     s_ref_applied: np.ndarray  # (N, 2) after the supervisor's limits, m
@@ -29,7 +30,8 @@ class SimulationResult:
     force_demand: np.ndarray  # (N, 2) N
     valve: np.ndarray  # (N, 2) commands applied, −1..1
     pressure: np.ndarray  # (N, 4) p1 cap, p1 rod, p4 cap, p4 rod, Pa
-    supply_power: np.ndarray  # (N,) W
+    supply_power: np.ndarray  # (N,) W: PS·Q_supply − PT·Q_return, what the power unit delivers
+    supply_flow: np.ndarray  # (N,) m³/s drawn from the supply line
     roll: np.ndarray  # (N,) rad, forward problem of the actual s
     pitch: np.ndarray  # (N,) rad
     state: np.ndarray  # (N,) motion state codes (see STATES)
@@ -103,6 +105,7 @@ class Simulator:
                 k: out[k]
                 for k in (
                     "s",
+                    "s_dot",
                     "s_measured",
                     "s_ref_applied",
                     "force",
@@ -110,6 +113,7 @@ class Simulator:
                     "valve",
                     "pressure",
                     "supply_power",
+                    "supply_flow",
                     "roll",
                     "pitch",
                     "state",

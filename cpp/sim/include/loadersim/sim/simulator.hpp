@@ -34,6 +34,7 @@ struct SimulationLog {
   double* valve = nullptr;        // (N, 2) commands applied, −1..1
   double* pressure = nullptr;     // (N, 4) chamber pressures, Pa
   double* supply_power = nullptr; // (N) W
+  double* supply_flow = nullptr;  // (N) drawn from the supply line, m³/s
   double* roll = nullptr;         // (N) rad, forward problem of the actual s
   double* pitch = nullptr;        // (N) rad
   double* s_ref_applied = nullptr;  // (N, 2) the reference after the supervisor's limits, m

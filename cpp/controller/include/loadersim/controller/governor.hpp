@@ -1,0 +1,94 @@
+#pragma once
+// Reference governor: the limiter that keeps a reference inside stroke, velocity and acceleration limits.
+// One axis at a time, real-time safe (noexcept, no allocation). The supervisor applies it to the reference it
+// passes to the controller; the motion planner applies the same function, with its own limits, to the planned
+// reference (python/harness/loadersim/planner.py), so the two count limiting events alike.
+#include <algorithm>
+#include <cmath>
+
+namespace loadersim {
+
+/// Bits of the mask that `govern` and `track_reference` return: which limit acted on a sample.
+enum GovernorActed : int {
+  kGovernedPosition = 1,      // the reference lay outside [s_min, s_max]
+  kGovernedVelocity = 2,      // |v| > v_max, or faster than the room to brake before a stroke limit allows
+  kGovernedAcceleration = 4,  // |a| > a_max
+  kGovernedJump = 8,          // a step the reference's own velocity and acceleration do not explain
+  kGoverning = 16,            // track_reference: the governor, not the input, set this sample (limiting or
+                              // catching up after a limit)
+};
+
+/// Limits of one axis. Lengths in m, velocity in m/s, acceleration in m/s².
+struct GovernorLimits {
+  double s_min_m = 0, s_max_m = 0;  // stroke window
+  double v_max_mps = 0;             // |v| bound
+  double a_max_mps2 = 0;            // |a| bound (also the braking rate before a stroke limit)
+};
+
+/// Second-order governor for one axis, one sample of dt. Follows (s_d, v_d, a_d) by a critically-damped
+/// (ζ = 0.9) tracking law of `bandwidth_hz`,
+///   a = a_d + 2ζω (v_d − v) + ω² (s_d − s),  clamped to ±a_max (and to a_prev ± j_max·dt when j_max > 0),
+/// then held inside the velocity envelope |v| ≤ min(v_max, √(2 a_max · room to the limit)) judged at the
+/// predicted next position, and integrated by the trapezoid rule. (s, v) is the governor's state; a_out the
+/// acceleration it applied. Returns the mask of GovernorActed bits (position, velocity, acceleration).
+inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, double a_d,
+                  const GovernorLimits& lim, double dt, double a_prev = 0.0, double j_max = 0.0,
+                  double bandwidth_hz = 25.0) noexcept {
+  int acted = 0;
+  const double vmax = lim.v_max_mps, amax = lim.a_max_mps2, smin = lim.s_min_m, smax = lim.s_max_m;
+  if (s_d > smax) s_d = smax, v_d = std::min(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
+  if (s_d < smin) s_d = smin, v_d = std::max(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
+  const double w = 2.0 * 3.141592653589793 * bandwidth_hz;  // the governor's own tracking bandwidth
+  double a = a_d + 2.0 * 0.9 * w * (v_d - v) + w * w * (s_d - s);
+  if (a > amax) a = amax, acted |= kGovernedAcceleration;
+  if (a < -amax) a = -amax, acted |= kGovernedAcceleration;
+  if (j_max > 0) a = std::clamp(a, a_prev - j_max * dt, a_prev + j_max * dt);  // smooth starts of a park or ramp
+  // Velocity envelope: |v| ≤ vmax, and room to brake at amax before either limit, judged at the predicted next
+  // position so that braking starts in time. The acceleration that reaches the envelope is bounded by amax
+  // too: when braking is needed it is −amax, never a jump.
+  const double s_next = s + v * dt;
+  const double up = std::min(vmax, std::sqrt(2.0 * amax * std::max(smax - s_next, 0.0)));
+  const double down = std::max(-vmax, -std::sqrt(2.0 * amax * std::max(s_next - smin, 0.0)));
+  if (v + a * dt > up) a = std::max((up - v) / dt, -amax), acted |= kGovernedVelocity;
+  if (v + a * dt < down) a = std::min((down - v) / dt, amax), acted |= kGovernedVelocity;
+  const double vn = v + a * dt;
+  const double sn = std::clamp(s + 0.5 * (v + vn) * dt, smin, smax);
+  a_out = (vn - v) / dt;
+  s = sn;
+  v = vn;
+  return acted;
+}
+
+/// State of `track_reference` for one axis: the applied reference and whether it is passing the input through.
+struct TrackState {
+  double s = 0, v = 0, a = 0;  // applied reference: m, m/s, m/s²
+  bool tracking = false;       // true: the input is passed through untouched
+};
+
+/// One sample of the pass-through governor. While the input (s_d, v_d, a_d) lies inside every limit (stroke,
+/// velocity, acceleration, braking room) and follows from the last applied sample, it is passed through
+/// untouched; otherwise `govern` takes over, and hands back once it has caught up with the input (1 µm,
+/// 0.1 mm/s). Returns the mask of GovernorActed bits: 0 while passing through, kGoverning and the limits that
+/// acted otherwise.
+inline int track_reference(TrackState& st, double s_d, double v_d, double a_d, const GovernorLimits& lim,
+                           double dt) noexcept {
+  const double amax = lim.a_max_mps2;
+  const double room_up = std::sqrt(2.0 * amax * std::max(lim.s_max_m - s_d, 0.0));
+  const double room_down = std::sqrt(2.0 * amax * std::max(s_d - lim.s_min_m, 0.0));
+  // ...and only if its position follows from the last applied one (a step that the caller's ṡ, s̈ do not
+  // explain is not passed on)
+  const double predicted = st.s + st.v * dt;
+  const bool consistent = std::abs(s_d - predicted) <= 0.5 * amax * dt * dt + 1e-7;
+  const bool inside = s_d >= lim.s_min_m && s_d <= lim.s_max_m && std::abs(v_d) <= lim.v_max_mps &&
+                      std::abs(a_d) <= amax && v_d <= room_up && -v_d <= room_down && (consistent || !st.tracking);
+  if (inside && st.tracking) {
+    st.s = s_d, st.v = v_d, st.a = a_d;
+    return 0;
+  }
+  int acted = kGoverning | govern(st.s, st.v, st.a, s_d, v_d, a_d, lim, dt);
+  if (st.tracking && !consistent) acted |= kGovernedJump;
+  st.tracking = inside && std::abs(st.s - s_d) < 1e-6 && std::abs(st.v - v_d) < 1e-4;
+  return acted;
+}
+
+}  // namespace loadersim

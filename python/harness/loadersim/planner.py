@@ -1,0 +1,351 @@
+"""Motion planning (paper §5): the loader's ride → the platform's motion, in two layers.
+
+The paper's kinematic layer (what its study uses):
+  1. the ride's body rates ω_x, ω_y, resampled to the plan rate (the controller's, 2 kHz);
+  2. drift removal: a first-order high-pass at ``drift_hz`` (0.02 Hz) on the rates, so that their integral, the
+     attitude, stays bounded; nothing else is taken out;
+  3. the low-pass limit f_gr: a Butterworth filter of ``filter_order`` — causal (``sosfilt``, as it must run in
+     real time) or, offline, zero-phase (``sosfiltfilt``);
+  4. the inverse velocity problem (3.3) at the current pose, s_dot = J⁻¹·(ω_x, ω_y) in the platform frame,
+     integrated to s by RK4 in C++ (``Model.integrate_inverse_velocity``);
+  5. from it ω_z (3.2), the velocity of O_k (3.4), the drive forces F1, F4 (3.6–3.7) and powers N_i = F_i·ṡ_i.
+
+The reference the controller gets:
+  6. roll and pitch of that motion through a washout (first-order high-pass at ``washout_hz``: a sustained tilt
+     returns to the middle), scaled about the middle, clamped to the workspace box (counted);
+  7. the inverse position problem, then the supervisor's own pass-through governor (cpp/controller/governor.hpp)
+     with the planner's limits — the workspace lengths, and ``velocity_fraction``/``accel_fraction`` of the
+     supervisor's velocity and acceleration limits, so that the supervisor, 2 mm further out and 10 % higher,
+     has nothing left to do. Every sample a limit acts on is counted per actuator and limit;
+  8. its forces and powers, what the hardware must deliver.
+
+The plan starts with ``lead_in_s`` at rest in the middle (t < 0), so that the filters, the integration and the
+servo start from rest; figures are taken over t ≥ 0.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+
+import numpy as np
+
+from . import _core
+from .mechanism import Mechanism
+from .ride import Ride
+from .settings import Config, PlanSettings
+
+__all__ = ["STUDY_GRID_HZ", "Plan", "Reference", "StudyResult", "plan", "study"]
+
+_FROM_CONFIG = object()
+STUDY_GRID_HZ = (1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 16, 18, 20)  # the f_gr grid of Figs. 6–7, plus "no filter"
+
+
+@dataclass
+class Reference:
+    """The reference the controller gets (washed out, scaled, limited), with what it asks of the hardware."""
+
+    s: np.ndarray  # (N, 2) actuator lengths s1, s4, m
+    s_dot: np.ndarray  # (N, 2) m/s
+    s_ddot: np.ndarray  # (N, 2) m/s²
+    force: np.ndarray  # (N, 2) drive forces (3.7) for this motion, N
+    s_requested: np.ndarray  # (N, 2) what the governor was asked for (after washout, scaling, workspace clamp), m
+    power: np.ndarray  # (N, 2) F_i·ṡ_i, W
+    roll: np.ndarray  # (N,) rad, forward problem of s
+    pitch: np.ndarray  # (N,) rad
+    acted: np.ndarray  # (N, 2) governor masks per sample: 0 passed through; else 16 | 1 position, 2 velocity,
+    #                     4 acceleration, 8 jump (cpp/controller/governor.hpp)
+    limits: dict  # the planner's limits: s_min_m, s_max_m, v_max_mps, a_max_mps2 (2 each)
+    events: dict  # every scaling and limiting event, counted (see plan())
+
+
+@dataclass
+class Plan:
+    """Both layers of the plan on one time base (the plan rate)."""
+
+    t: np.ndarray  # (N,) s; t < 0 is the lead-in at rest
+    f_gr_hz: float | None  # None: no low-pass
+    settings: PlanSettings
+    omega_loader: np.ndarray  # (N, 2) the ride's ω_x, ω_y as resampled (zero in the lead-in), rad/s
+    omega_filtered: np.ndarray  # (N, 2) ω_x, ω_y after drift removal and low-pass: the platform's commanded rates
+    s: np.ndarray  # (N, 2) paper layer: integrated lengths, m
+    s_dot: np.ndarray  # (N, 2) m/s, inverse velocity (3.3)
+    s_ddot: np.ndarray  # (N, 2) m/s²
+    force: np.ndarray  # (N, 2) N, (3.7)
+    power: np.ndarray  # (N, 2) W
+    omega_z: np.ndarray  # (N,) platform-frame yaw rate that the mechanism adds (3.2), rad/s
+    v_ok: np.ndarray  # (N, 3) velocity of the cab mass centre O_k, base frame (3.4), m/s
+    roll: np.ndarray  # (N,) rad, paper layer
+    pitch: np.ndarray  # (N,) rad
+    reference: Reference
+    ride: Ride  # the ride on the plan's time base (t ≥ 0 part)
+    notes: dict = field(default_factory=dict)  # the paper layer is not limited: where it leaves the hardware, counted
+    source: str = ""
+
+    @property
+    def dt_s(self) -> float:
+        return float(self.t[1] - self.t[0])
+
+    @property
+    def rate_hz(self) -> float:
+        return 1.0 / self.dt_s
+
+    @property
+    def ride_mask(self) -> np.ndarray:
+        """True on the samples of the ride itself (t ≥ 0), False on the lead-in."""
+        return self.t >= -1e-12
+
+
+def _filter(sos: np.ndarray, x: np.ndarray, zero_phase: bool) -> np.ndarray:
+    from scipy import signal
+
+    return signal.sosfiltfilt(sos, x, axis=0) if zero_phase else signal.sosfilt(sos, x, axis=0)
+
+
+def _gradient(x: np.ndarray, dt: float) -> np.ndarray:
+    return np.gradient(x, dt, axis=0, edge_order=2)
+
+
+def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> dict:
+    from .simulator import Simulator
+
+    sup = Simulator(cfg)._core.supervisor_params
+    ws = mech.workspace_lengths()
+    return {
+        "s_min_m": np.maximum(ws[:, 0], np.asarray(sup.soft_min_m)),
+        "s_max_m": np.minimum(ws[:, 1], np.asarray(sup.soft_max_m)),
+        "v_max_mps": settings.velocity_fraction * np.asarray(sup.velocity_limit_mps),
+        "a_max_mps2": settings.accel_fraction * np.asarray(sup.accel_limit_mps2),
+    }
+
+
+def _reference(
+    mech: Mechanism, cfg: Config, settings: PlanSettings, roll: np.ndarray, pitch: np.ndarray, dt: float
+) -> Reference:
+    from scipy import signal
+
+    events: dict = {}
+    r, p = roll.copy(), pitch.copy()
+    if settings.washout_hz > 0:
+        sos = signal.butter(1, settings.washout_hz, "highpass", fs=1.0 / dt, output="sos")
+        r, p = _filter(sos, r, settings.zero_phase), _filter(sos, p, settings.zero_phase)
+    r, p = settings.roll_scale * r, settings.pitch_scale * p
+    roll_max, pitch_max = mech.workspace
+    events["workspace_roll_samples"] = int(np.count_nonzero(np.abs(r) > roll_max))
+    events["workspace_pitch_samples"] = int(np.count_nonzero(np.abs(p) > pitch_max))
+    r, p = np.clip(r, -roll_max, roll_max), np.clip(p, -pitch_max, pitch_max)
+    s_d = mech.inverse(r, p)
+    v_d = _gradient(s_d, dt)
+    a_d = _gradient(v_d, dt)
+    lim = _governor_limits(cfg, mech, settings)
+    s, v, a, acted = _core.govern_reference(
+        s_d, v_d, a_d, lim["s_min_m"], lim["s_max_m"], lim["v_max_mps"], lim["a_max_mps2"], dt
+    )
+    for bit, name in ((1, "position"), (2, "velocity"), (4, "acceleration"), (8, "jump")):
+        events[f"{name}_samples"] = [int(np.count_nonzero(acted[:, i] & bit)) for i in range(2)]
+    # every sample the governor set rather than passed through: at a limit, or catching up after one
+    events["limited_samples"] = [int(np.count_nonzero(acted[:, i])) for i in range(2)]
+    events["samples"] = int(s.shape[0])
+    events["max_deviation_m"] = np.max(np.abs(s - s_d), axis=0).tolist()  # applied vs asked, after washout/scale
+    events["washout_hz"] = settings.washout_hz
+    events["scale"] = [settings.roll_scale, settings.pitch_scale]
+    force = mech.inverse_dynamics(s, v, a)
+    pose = mech.forward(s)
+    return Reference(
+        s=s,
+        s_dot=v,
+        s_ddot=a,
+        force=force,
+        s_requested=s_d,
+        power=force * v,
+        roll=pose.roll,
+        pitch=pose.pitch,
+        acted=acted,
+        limits={k: np.asarray(v).tolist() for k, v in lim.items()},
+        events=events,
+    )
+
+
+def plan(ride: Ride, f_gr_hz=_FROM_CONFIG, cfg: Config | None = None, *, rate_hz: float | None = None) -> Plan:
+    """Plan the platform motion for `ride` with low-pass limit `f_gr_hz` (None: no low-pass; default: the
+    configuration's ``plan.f_gr_hz``, where 0 also means none). The plan rate is the controller's unless
+    `rate_hz` is given. Raises ValueError if the paper's layer leaves the mechanism's reachable set (the ride
+    tilts further than the platform can; its reference layer is limited, the paper's is not)."""
+    from scipy import signal
+
+    cfg = Config.default() if cfg is None else cfg
+    settings = cfg.plan
+    settings.validate()
+    if f_gr_hz is _FROM_CONFIG:
+        f_gr_hz = settings.f_gr_hz or None
+    rate = float(cfg.controller.rate_hz if rate_hz is None else rate_hz)
+    if f_gr_hz is not None:
+        f_gr_hz = float(f_gr_hz)
+        if not (np.isfinite(f_gr_hz) and 0 < f_gr_hz < 0.45 * rate):
+            raise ValueError(f"f_gr_hz must be in (0, {0.45 * rate:g}) Hz at the plan rate {rate:g} Hz, got {f_gr_hz}")
+    if not isinstance(ride, Ride):
+        raise TypeError(f"ride must be a loadersim.ride.Ride, got {type(ride).__name__}")
+    mech = Mechanism(cfg.mechanism, source=cfg.source)
+    dt = 1.0 / rate
+    on_grid = ride.resample(rate)
+    n_lead = round(settings.lead_in_s * rate)
+    n = n_lead + on_grid.n
+    t = (np.arange(n) - n_lead) * dt  # the ride starts at t = 0
+    w_loader = np.zeros((n, 2))
+    w_loader[n_lead:] = on_grid.omega[:, :2]
+    hp = signal.butter(1, settings.drift_hz, "highpass", fs=rate, output="sos")
+    w = _filter(hp, w_loader, settings.zero_phase)
+    if f_gr_hz is not None:
+        lp = signal.butter(settings.filter_order, f_gr_hz, fs=rate, output="sos")
+        w = _filter(lp, w, settings.zero_phase)
+    try:
+        s, s_dot = mech._model.integrate_inverse_velocity(
+            mech.neutral_lengths(), np.ascontiguousarray(w), dt, "platform"
+        )
+    except ValueError as e:
+        k = int(str(e).split()[1]) if str(e).startswith("sample ") else 0
+        raise ValueError(
+            f"{ride.source}: the paper's kinematic plan leaves the reachable set at t = {t[k]:.3f} s ({e}); the "
+            f"ride tilts further than the platform can: scale it or raise drift_hz"
+        ) from None
+    s_ddot = _gradient(s_dot, dt)
+    force = mech.inverse_dynamics(s, s_dot, s_ddot)
+    J = mech.angular_jacobian(s, "platform")
+    omega_z = np.einsum("nj,nj->n", J[:, 2, :], s_dot)
+    v_ok = np.einsum("nij,nj->ni", mech.point_jacobian(s, mech.com), s_dot)
+    pose = mech.forward(s)
+    ref = _reference(mech, cfg, settings, pose.roll, pose.pitch, dt)
+    ends = mech.end_stops
+    roll_max, pitch_max = mech.workspace
+    notes = {
+        "paper_outside_end_stops_samples": [
+            int(np.count_nonzero((s[:, i] < ends[i, 0]) | (s[:, i] > ends[i, 1]))) for i in range(2)
+        ],
+        "paper_outside_workspace_roll_samples": int(np.count_nonzero(np.abs(pose.roll) > roll_max)),
+        "paper_outside_workspace_pitch_samples": int(np.count_nonzero(np.abs(pose.pitch) > pitch_max)),
+    }
+    return Plan(
+        t=t,
+        f_gr_hz=f_gr_hz,
+        settings=settings,
+        omega_loader=w_loader,
+        omega_filtered=w,
+        s=s,
+        s_dot=s_dot,
+        s_ddot=s_ddot,
+        force=force,
+        power=force * s_dot,
+        omega_z=omega_z,
+        v_ok=v_ok,
+        roll=pose.roll,
+        pitch=pose.pitch,
+        reference=ref,
+        ride=on_grid,
+        source=ride.source,
+        notes=notes,
+    )
+
+
+# ---- the paper's study (Figs. 6 and 7) ----------------------------------------------------------------------
+def _pearson(a: np.ndarray, b: np.ndarray) -> float:
+    if np.std(a) == 0 or np.std(b) == 0:
+        return float("nan")
+    return float(np.corrcoef(a, b)[0, 1])
+
+
+def _layer_figures(s_dot: np.ndarray, omega: np.ndarray, power: np.ndarray, omega_loader: np.ndarray) -> dict:
+    """Pearson 2×2 (rows ṡ1, ṡ4; columns ω_x, ω_y), the same against the loader's rates, median |N_i|."""
+    C = [[_pearson(s_dot[:, i], omega[:, j]) for j in range(2)] for i in range(2)]
+    L = [[_pearson(s_dot[:, i], omega_loader[:, j]) for j in range(2)] for i in range(2)]
+    return {"pearson": C, "pearson_loader": L, "median_power_w": np.median(np.abs(power), axis=0).tolist()}
+
+
+@dataclass
+class StudyResult:
+    """The study over f_gr: one row per cut-off (None = no filter), both layers."""
+
+    rows: list[dict] = field(default_factory=list)
+    source: str = ""
+
+    def row(self, f_gr_hz: float | None) -> dict:
+        for r in self.rows:
+            if r["f_gr_hz"] == f_gr_hz:
+                return r
+        raise KeyError(f"f_gr = {f_gr_hz} Hz is not in the study (have {[r['f_gr_hz'] for r in self.rows]})")
+
+    def column(self, key: str) -> np.ndarray:
+        """A column over the filtered rows (f_gr ascending), e.g. 'eta1', 'p4', 'ref_eta1'."""
+        return np.array([r[key] for r in self.rows if r["f_gr_hz"] is not None])
+
+    @property
+    def f_gr(self) -> np.ndarray:
+        return np.array([r["f_gr_hz"] for r in self.rows if r["f_gr_hz"] is not None], dtype=float)
+
+    def table(self) -> str:
+        head = (
+            f"{'f_gr Hz':>8}{'p1':>8}{'p4':>8}{'eta1':>8}{'eta4':>8}   {'ref p1':>7}{'ref p4':>7}{'ref eta1':>9}"
+            f"{'ref eta4':>9}   {'corr(ṡ1,ωx)':>12}{'corr(ṡ4,ωy)':>12}"
+        )
+        lines = [head]
+        for r in self.rows:
+            f = "none" if r["f_gr_hz"] is None else f"{r['f_gr_hz']:g}"
+            lines.append(
+                f"{f:>8}{r['p1']:>8.3f}{r['p4']:>8.3f}{r['eta1']:>8.3f}{r['eta4']:>8.3f}   {r['ref_p1']:>7.3f}"
+                f"{r['ref_p4']:>7.3f}{r['ref_eta1']:>9.3f}{r['ref_eta4']:>9.3f}   {r['pearson'][0][0]:>12.3f}"
+                f"{r['pearson'][1][1]:>12.3f}"
+            )
+        return "\n".join(lines)
+
+
+def study(
+    ride: Ride, f_grs=STUDY_GRID_HZ, cfg: Config | None = None, *, rate_hz: float | None = None, progress=None
+) -> StudyResult:
+    """The paper's study (§5, Figs. 6–7) over the cut-offs `f_grs` and no filter, on both layers.
+
+    p1 = corr(ṡ1, ω_y) and p4 = corr(ṡ4, ω_x): the geometry pairs actuator 1 with pitch and actuator 4 with roll
+    (the paper's text says the reverse); the full 2×2 matrix is kept in each row. ω is the platform's commanded
+    rate (the filtered one) for the paper's layer and J_ω·ṡ of the limited reference for ``ref_*``; the same
+    coefficients against the loader's own (unfiltered) rates are in ``pearson_loader``. η_i = median|N_i|(f_gr) /
+    median|N_i|(no filter), taken over the ride (t ≥ 0). `progress(i, n)` is called after each plan."""
+    cfg = Config.default() if cfg is None else cfg
+    grid: list[float | None] = [float(f) for f in f_grs] + [None]
+    mech = Mechanism(cfg.mechanism, source=cfg.source)
+    raw = []
+    for k, f in enumerate(grid):
+        p = plan(ride, f, cfg, rate_hz=rate_hz)
+        m = p.ride_mask
+        ref = p.reference
+        J = mech.angular_jacobian(ref.s[m], "platform")
+        w_ref = np.einsum("nij,nj->ni", J, ref.s_dot[m])[:, :2]
+        raw.append(
+            (
+                f,
+                _layer_figures(p.s_dot[m], p.omega_filtered[m], p.power[m], p.omega_loader[m]),
+                _layer_figures(ref.s_dot[m], w_ref, ref.power[m], p.omega_loader[m]),
+                ref.events,
+            )
+        )
+        if progress is not None:
+            progress(k + 1, len(grid))
+    base, base_ref = raw[-1][1]["median_power_w"], raw[-1][2]["median_power_w"]
+    rows = []
+    for f, kin, refl, events in raw:
+        rows.append(
+            {
+                "f_gr_hz": f,
+                "p1": kin["pearson"][0][1],
+                "p4": kin["pearson"][1][0],
+                "eta1": kin["median_power_w"][0] / base[0],
+                "eta4": kin["median_power_w"][1] / base[1],
+                "ref_p1": refl["pearson"][0][1],
+                "ref_p4": refl["pearson"][1][0],
+                "ref_eta1": refl["median_power_w"][0] / base_ref[0],
+                "ref_eta4": refl["median_power_w"][1] / base_ref[1],
+                "pearson": kin["pearson"],
+                "pearson_loader": kin["pearson_loader"],
+                "ref_pearson": refl["pearson"],
+                "median_power_w": kin["median_power_w"],
+                "ref_median_power_w": refl["median_power_w"],
+                "ref_limited_samples": events["limited_samples"],
+            }
+        )
+    return StudyResult(rows=rows, source=ride.source)

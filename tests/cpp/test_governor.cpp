@@ -1,0 +1,69 @@
+// The reference governor (governor.hpp): pass-through inside the limits, the limits held outside them.
+#include <gtest/gtest.h>
+
+#include <cmath>
+
+#include "loadersim/controller/governor.hpp"
+
+namespace loadersim {
+namespace {
+
+constexpr double kPi = 3.141592653589793;
+constexpr double kDt = 5e-4;
+
+struct Sine {
+  double mean, amp, f_hz;
+  double s(double t) const { return mean + amp * std::sin(2 * kPi * f_hz * t); }
+  double v(double t) const { return amp * 2 * kPi * f_hz * std::cos(2 * kPi * f_hz * t); }
+  double a(double t) const { return -amp * std::pow(2 * kPi * f_hz, 2) * std::sin(2 * kPi * f_hz * t); }
+};
+
+TEST(Governor, PassesAReferenceInsideEveryLimitThroughBitForBit) {
+  const GovernorLimits lim{0.45, 0.55, 0.8, 40.0};
+  const Sine ref{0.5, 0.02, 2.0};  // 0.25 m/s, 3.2 m/s² peak
+  TrackState st{ref.s(0), ref.v(0), ref.a(0), true};
+  for (int k = 1; k < 8000; ++k) {
+    const double t = k * kDt;
+    ASSERT_EQ(track_reference(st, ref.s(t), ref.v(t), ref.a(t), lim, kDt), 0) << k;
+    ASSERT_EQ(st.s, ref.s(t));
+    ASSERT_EQ(st.v, ref.v(t));
+  }
+}
+
+TEST(Governor, HoldsTheLimitsOfATooFastReferenceAndSaysWhichActed) {
+  const GovernorLimits lim{0.45, 0.55, 0.2, 10.0};
+  const Sine ref{0.5, 0.08, 2.0};  // 1 m/s asked, ±80 mm beyond the ±50 mm window
+  TrackState st{ref.s(0), 0.0, 0.0, false};
+  int velocity = 0, position = 0, governing = 0;
+  for (int k = 1; k < 8000; ++k) {
+    const double t = k * kDt;
+    const int acted = track_reference(st, ref.s(t), ref.v(t), ref.a(t), lim, kDt);
+    velocity += (acted & kGovernedVelocity) != 0;
+    position += (acted & kGovernedPosition) != 0;
+    governing += (acted & kGoverning) != 0;
+    ASSERT_GE(st.s, lim.s_min_m);
+    ASSERT_LE(st.s, lim.s_max_m);
+    ASSERT_LE(std::abs(st.v), lim.v_max_mps + 1e-12);
+    ASSERT_LE(std::abs(st.a), lim.a_max_mps2 + 1e-9);
+  }
+  EXPECT_GT(velocity, 0);
+  EXPECT_GT(position, 0);
+  EXPECT_EQ(governing, 7999);  // never inside: governed on every sample
+}
+
+TEST(Governor, BrakesBeforeAStrokeLimitWithinTheAccelerationLimit) {
+  // Moving at the velocity limit towards the upper limit: it must stop at the limit, never beyond, braking at
+  // no more than a_max — the room √(2·a_max·d) is what it needs to start braking in time.
+  const GovernorLimits lim{0.40, 0.50, 0.5, 5.0};
+  TrackState st{0.45, 0.5, 0.0, false};
+  for (int k = 0; k < 4000; ++k) {
+    track_reference(st, 0.60, 0.5, 0.0, lim, kDt);  // asks to go on beyond the limit
+    ASSERT_LE(st.s, lim.s_max_m);
+    ASSERT_LE(std::abs(st.a), lim.a_max_mps2 + 1e-9);
+  }
+  EXPECT_NEAR(st.s, lim.s_max_m, 1e-6);
+  EXPECT_NEAR(st.v, 0.0, 1e-6);
+}
+
+}  // namespace
+}  // namespace loadersim
