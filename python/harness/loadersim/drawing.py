@@ -43,7 +43,12 @@ def _outline(points_2d: np.ndarray) -> np.ndarray:
     return np.array([*hull, hull[0]])
 
 
-def draw_poses(mech: Mechanism, poses: list[tuple[str, float, float]], path: str | Path) -> Path:
+def draw_poses(
+    mech: Mechanism,
+    poses: list[tuple[str, float, float]],
+    path: str | Path,
+    title: str = "loadersim mechanism: middle position and the four corners of the workspace",
+) -> Path:
     """Draw each (name, roll, pitch) pose: rear view on top, side view below. Returns the PNG path."""
     import matplotlib
 
@@ -99,7 +104,7 @@ def draw_poses(mech: Mechanism, poses: list[tuple[str, float, float]], path: str
         ax.grid(alpha=0.3)
     axes[0, 0].legend(fontsize=7, loc="upper left")
     axes[1, 0].legend(fontsize=7, loc="upper left")
-    fig.suptitle("loadersim mechanism: middle position and the four corners of the workspace", fontsize=12)
+    fig.suptitle(title, fontsize=12)
     fig.tight_layout()
     path = Path(path)
     path.parent.mkdir(parents=True, exist_ok=True)

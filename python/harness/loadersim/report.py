@@ -318,7 +318,7 @@ def _fig_mechanism(job, out):
     ]
     t = job.plan.t[m]
     poses = [(f"{n} (t = {t[k]:.1f} s)", float(roll[k]), float(pitch[k])) for n, k in picks]
-    return draw_poses(mech, poses, out / "mechanism.png")
+    return draw_poses(mech, poses, out / "mechanism.png", "the mechanism at the extremes of the run (achieved pose)")
 
 
 # ---- tables and files ------------------------------------------------------------------------------------
