@@ -28,7 +28,7 @@ def main() -> None:
         "synthetic ride, 120 s at 1 kHz": lambda: loadersim.ride.synthetic(),
         "plan, 121 s at 2 kHz (both layers)": lambda: loadersim.plan(ride, 8.0, cfg),
         "closed loop, 121 s at 2 kHz": lambda: sim.run(p.t, p.reference.s, p.reference.s_dot, p.reference.s_ddot),
-        "study, 17 cut-offs + none": lambda: loadersim.study(ride, cfg=cfg),
+        "study, 15 cut-offs + none": lambda: loadersim.study(ride, cfg=cfg),
         "whole job (no report)": lambda: run_job(ride, cfg, 8.0, progress=False),
     }
     print(f"{'stage':<40}{'median s':>10}{'min s':>9}")

@@ -517,21 +517,27 @@ PYBIND11_MODULE(_core, mod) {
                                   ": need s_min < s_max and positive v_max, a_max");
         Array s({n, py::ssize_t{2}}), v({n, py::ssize_t{2}}), a({n, py::ssize_t{2}});
         py::array_t<std::int32_t> acted({n, py::ssize_t{2}});
+        if (n == 0) return py::make_tuple(s, v, a, acted);
         double *os = s.mutable_data(), *ov = v.mutable_data(), *oa = a.mutable_data();
         std::int32_t* oc = acted.mutable_data();
         {
           py::gil_scoped_release release;
           for (int i = 0; i < 2; ++i) {
             const GovernorLimits lim{s_min(i), s_max(i), v_max(i), a_max(i)};
+            // the same test as track_reference's, the braking room to either stroke limit included
+            const double room_up = std::sqrt(2.0 * a_max(i) * std::max(s_max(i) - ps[i], 0.0));
+            const double room_down = std::sqrt(2.0 * a_max(i) * std::max(ps[i] - s_min(i), 0.0));
             const bool inside = ps[i] >= s_min(i) && ps[i] <= s_max(i) && std::abs(pv[i]) <= v_max(i) &&
-                                std::abs(pa[i]) <= a_max(i);
+                                std::abs(pa[i]) <= a_max(i) && pv[i] <= room_up && -pv[i] <= room_down;
             TrackState st = inside ? TrackState{ps[i], pv[i], pa[i], true}
                                    : TrackState{std::clamp(ps[i], s_min(i), s_max(i)), 0.0, 0.0, false};
             os[i] = st.s, ov[i] = st.v, oa[i] = st.a;
             const bool out_s = ps[i] < s_min(i) || ps[i] > s_max(i);
             oc[i] = inside ? 0
                            : kGoverning | (out_s ? kGovernedPosition : 0) |
-                                 (std::abs(pv[i]) > v_max(i) ? kGovernedVelocity : 0) |
+                                 (std::abs(pv[i]) > v_max(i) || pv[i] > room_up || -pv[i] > room_down
+                                      ? kGovernedVelocity
+                                      : 0) |
                                  (std::abs(pa[i]) > a_max(i) ? kGovernedAcceleration : 0);
             for (py::ssize_t k = 1; k < n; ++k) {
               const py::ssize_t j = 2 * k + i;

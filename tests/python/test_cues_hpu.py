@@ -118,3 +118,43 @@ def test_power_unit_figures_from_a_run():
     assert h.accumulator_size_l > h.accumulator_usable_l > 0
     with pytest.raises(ValueError, match="supply flow"):
         size_power_unit(t, q[:-1], q[:-1], 21e6)
+
+
+def test_coherent_band_gain_sees_lag_and_content_the_loader_did_not_have():
+    from scipy import signal
+
+    from loadersim.cues import _band_coherent_gain
+
+    fs = 1000.0
+    t = np.arange(int(120 * fs)) / fs
+    rng = np.random.default_rng(2)
+    x = rng.standard_normal(t.size)
+    g = _band_coherent_gain(x, x, fs)
+    np.testing.assert_allclose(g[1:], 1.0, rtol=1e-9)  # reproduced: 1 in every band
+    # half the cue plus as much unrelated motion: the RMS ratio would say ≈ 0.7, the coherent gain says 0.5
+    g = _band_coherent_gain(x, 0.5 * x + 0.5 * rng.standard_normal(t.size), fs)
+    np.testing.assert_allclose(g[1:], 0.5, atol=0.05)
+    # a pure delay τ on a flat spectrum: the gain is Re(mean of e^{-j2πfτ}) over the band's frequencies, which falls
+    # as the band's phase 2π·τ·f grows and turns negative past a quarter turn (60 ms: 15–31° at 1 Hz, 244–489° at
+    # 16 Hz)
+    d = 60
+    y = np.concatenate([np.zeros(d), x[:-d]])
+    g = _band_coherent_gain(x, y, fs)
+    tau = d / fs
+    for gk, fc in zip(g, (0.5, 1, 2, 4, 8, 16), strict=True):
+        f = np.linspace(fc / np.sqrt(2), fc * np.sqrt(2), 2001)
+        expected = np.mean(np.exp(-2j * np.pi * f * tau)).real
+        assert gk == pytest.approx(expected, abs=0.05), fc
+    assert g[1] > 0.85 and g[-1] < 0.5
+    # a cue the loader has no content for at all is no gain, and one given the wrong way round is negative
+    z = signal.sosfilt(signal.butter(4, 30.0, "highpass", fs=fs, output="sos"), rng.standard_normal(t.size))
+    assert np.all(np.abs(_band_coherent_gain(x, z, fs)) < 0.05)
+    np.testing.assert_allclose(_band_coherent_gain(x, -0.3 * x, fs)[1:], -0.3, rtol=1e-9)
+
+
+def test_a_ride_with_a_non_finite_sample_is_refused():
+    t = np.linspace(0, 2, 201)
+    w = np.zeros((t.size, 3))
+    w[57, 1] = np.nan
+    with pytest.raises(ValueError, match="omega: sample 57 is not finite"):
+        Ride(t, w, np.tile([0.0, 0.0, 9.81], (t.size, 1)), [0.0, 0.0, 0.0])

@@ -85,3 +85,13 @@ def test_demo_runs_on_a_log(tmp_path, capsys):
     )
     assert main(args) == 2
     assert "--imu-point x,y,z" in capsys.readouterr().err
+
+
+def test_demo_takes_the_cut_off_from_the_configuration_unless_given(tmp_path):
+    cfg = tmp_path / "c.toml"
+    cfg.write_text("[plan]\nf_gr_hz = 3.0\n")
+    base = ["demo", "--duration", "3", "--config", str(cfg), "--quiet"]
+    assert main([*base, "--out", str(tmp_path / "a")]) == 0
+    assert json.loads((tmp_path / "a" / "summary.json").read_text())["meta"]["f_gr_hz"] == 3.0
+    assert main([*base, "--fgr", "0", "--out", str(tmp_path / "b")]) == 0  # 0: no low-pass
+    assert json.loads((tmp_path / "b" / "summary.json").read_text())["meta"]["f_gr_hz"] is None

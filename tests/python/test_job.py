@@ -49,8 +49,14 @@ def test_the_measured_transfer_agrees_with_filters_times_servo(job):
         model = np.interp(f, tm["f_hz"], tm[key].real) + 1j * np.interp(f, tm["f_hz"], tm[key].imag)
         db = 20 * np.log10(np.abs(m["h"][band]) / np.abs(model))
         deg = np.degrees(np.angle(m["h"][band] / model))
+        # The phase tells the two apart: the filters alone miss the servo's lag by 7–10° here, filters × servo
+        # agree within 3.5°. The gain agrees within the feed-forward specification (±1 dB); the servo's own gain is
+        # within a few tenths of a dB of 1, and at this ride's small strokes the nonlinear loop sits up to 0.8 dB
+        # below the linear model near 10 Hz (friction at small motion, docs/controller.md).
         assert np.max(np.abs(db)) < 1.0, key
-        assert np.max(np.abs(deg)) < 8.0, key
+        assert np.max(np.abs(deg)) < 5.0, key
+        filters = np.interp(f, tm["f_hz"], tm["filter"].real) + 1j * np.interp(f, tm["f_hz"], tm["filter"].imag)
+        assert np.max(np.abs(np.degrees(np.angle(m["h"][band] / filters)))) > 5.0, key
 
 
 def test_the_platform_reproduces_the_loader_rates_below_the_cut_off(job):

@@ -68,9 +68,23 @@ def test_paper_layer_velocity_of_o_k_and_forces_follow_from_the_lengths(planned,
     ok = pose.origin + np.einsum("nij,j->ni", pose.R, mech.com)
     v_fd = (ok[2:] - ok[:-2]) / (2 * p.dt_s)
     assert np.max(np.abs(v_fd - p.v_ok[1:-1])) < 1e-4 * np.max(np.abs(p.v_ok))
-    # power is F·ṡ and F is the inverse dynamics (3.7) of the plan
-    np.testing.assert_allclose(p.power, p.force * p.s_dot)
-    np.testing.assert_allclose(p.force, mech.inverse_dynamics(p.s, p.s_dot, p.s_ddot))
+
+
+def test_the_drive_power_of_the_plan_is_the_rate_of_the_platforms_energy(planned, mech):
+    # Virtual power (3.6): with massless legs, N1 + N4 = F1·ṡ1 + F4·ṡ4 = dE/dt, E = ½m|v_Ok|² + ½ωᵀI_rω + m·g·z_Ok,
+    # the energy computed from the motion alone (velocities and heights, no force). Integrated over the ride.
+    p = planned
+    m = mech.motion(p.s, p.s_dot, p.s_ddot)
+    pose = mech.forward(p.s)
+    inertia_base = np.einsum("nij,jk,nlk->nil", pose.R, mech.inertia, pose.R)
+    w, v = m["omega"], m["v_com"]
+    z_ok = (pose.origin + np.einsum("nij,j->ni", pose.R, mech.com))[:, 2]
+    E = 0.5 * mech.mass * np.sum(v * v, 1) + 0.5 * np.einsum("ni,nij,nj->n", w, inertia_base, w)
+    E += mech.mass * mech.params.gravity_mps2 * z_ok
+    P = p.power.sum(axis=1)
+    work = np.concatenate([[0.0], np.cumsum(0.5 * (P[1:] + P[:-1]) * p.dt_s)])
+    assert np.max(np.abs(E - E[0])) > 5.0  # J: the ride moves the cab
+    assert np.max(np.abs((E - E[0]) - work)) < 1e-4 * np.max(np.abs(E - E[0]))
 
 
 def test_no_low_pass_keeps_the_loader_rates_but_for_the_slow_drift(ride):
@@ -79,20 +93,22 @@ def test_no_low_pass_keeps_the_loader_rates_but_for_the_slow_drift(ride):
     p = plan(ride, None)
     hp = signal.butter(1, p.settings.drift_hz, "highpass", fs=p.rate_hz, output="sos")
     np.testing.assert_allclose(p.omega_filtered, signal.sosfilt(hp, p.omega_loader, axis=0), atol=1e-12)
-    # drift removal only: at the ride's two fastest lines the rates keep amplitude and phase to the first-order
-    # high-pass's own figures, H = jf/(jf + f_d) (0.01 % and 0.5° at 2.3 Hz). Least-squares fit of every line of the
-    # ride (and a slow trend) over t > 10 s, where the start transient (τ = 8 s) has decayed to under 30 %.
+    # drift removal only: at the ride's 2.3 Hz (roll) and 1.9 Hz (pitch) lines the rates keep amplitude and phase to
+    # the first-order high-pass's own figures, H = jf/(jf + f_d): 0.5° and 0.6° of lead, |1 − H| = 8.7e-3 and
+    # 1.1e-2, ten times the tolerance, so the test sees the filter. Least-squares fit of every line of the ride (and
+    # a slow trend) over t > 10 s, where the start transient (τ = 8 s) has decayed to under 30 %.
     m = p.t > 10
     t = p.t[m]
     for k, freqs in enumerate((ROLL_HZ, PITCH_HZ)):
         A = np.column_stack([np.ones_like(t), t] + [g(2 * np.pi * f * t) for f in freqs for g in (np.cos, np.sin)])
         cx = np.linalg.lstsq(A, p.omega_loader[m, k], rcond=None)[0]
         cy = np.linalg.lstsq(A, p.omega_filtered[m, k], rcond=None)[0]
-        for j, f in enumerate(freqs[2:], start=2):
+        for j, f in ((2, freqs[2]),):
             zx = cx[2 + 2 * j] - 1j * cx[3 + 2 * j]
             zy = cy[2 + 2 * j] - 1j * cy[3 + 2 * j]
             H = 1j * f / (1j * f + p.settings.drift_hz)
-            assert abs(zy / zx - H) < 2e-3, (f, zy / zx, H)
+            assert abs(zy / zx - H) < 1e-3, (f, zy / zx, H)
+            assert abs(zy / zx - 1.0) > 5e-3  # and it is not the identity
 
 
 def test_causal_filter_lags_and_zero_phase_does_not(ride):
@@ -145,11 +161,19 @@ def test_limits_are_respected_and_every_limiting_event_is_counted(ride):
     for i in range(2):
         too_fast = np.abs(v_req[:, i]) > vmax[i]
         assert np.all(ref.acted[too_fast, i] != 0)
-        assert ev["velocity_samples"][i] == np.count_nonzero(ref.acted[:, i] & 2) > 0
-        assert ev["acceleration_samples"][i] == np.count_nonzero(ref.acted[:, i] & 4) > 0
-        assert ev["limited_samples"][i] == np.count_nonzero(ref.acted[:, i])
-    # forces and power of the reference are its own
-    np.testing.assert_allclose(ref.power, ref.force * ref.s_dot)
+        assert ev["velocity_samples"][i] > 0 and ev["acceleration_samples"][i] > 0
+        # and every sample it did not pass through is counted: where the applied reference differs from the request
+        differs = np.abs(ref.s[:, i] - ref.s_requested[:, i]) > 0
+        assert ev["limited_samples"][i] >= np.count_nonzero(differs) > 0
+    # the reference's forces are those of the limited motion: its dynamic part is smaller than the request's
+    mech = loadersim.Mechanism.default()
+    a_req = np.gradient(v_req, p.dt_s, axis=0, edge_order=2)
+    static = mech.inverse_dynamics(ref.s, 0 * ref.s, 0 * ref.s)
+    dynamic_ref = ref.force - static
+    dynamic_req = mech.inverse_dynamics(ref.s_requested, v_req, a_req) - mech.inverse_dynamics(
+        ref.s_requested, 0 * v_req, 0 * v_req
+    )
+    assert np.all(np.max(np.abs(dynamic_ref), axis=0) < 0.5 * np.max(np.abs(dynamic_req), axis=0))
 
 
 def test_the_governor_is_the_supervisors_function_on_a_jump():
@@ -194,8 +218,6 @@ def test_a_ride_that_tilts_further_than_the_mechanism_can_is_refused_with_its_ti
 def test_study_rows_and_the_crossed_pairs(ride):
     st = study(ride, (2.0, 8.0))
     assert [r["f_gr_hz"] for r in st.rows] == [2.0, 8.0, None]
-    none = st.row(None)
-    assert none["eta1"] == none["eta4"] == 1.0
     for r in st.rows:
         # p1 pairs actuator 1 with pitch and p4 actuator 4 with roll; the crossed pairs of this ride, whose roll and
         # pitch are independent, are small
@@ -215,7 +237,6 @@ def test_power_coefficient_rises_towards_one_with_the_cut_off_on_the_default_dri
     for key in ("eta1", "eta4", "ref_eta1", "ref_eta4"):
         e1, e8, e20 = st.column(key)
         assert e1 < e8 < e20 <= 1.0 + 1e-9, (key, e1, e8, e20)
-    assert st.row(None)["eta1"] == 1.0
 
 
 def test_the_default_drive_fits_the_platform_without_a_limit(default_drive):

@@ -103,7 +103,8 @@ def cmd_demo(args: argparse.Namespace) -> int:
         kw = {} if args.seed is None else {"seed": args.seed}
         ride = rides.synthetic(args.duration if args.duration is not None else 120.0, **kw)
         seed = ride.meta.get("seed", args.seed)
-    f_gr = None if args.fgr <= 0 else args.fgr
+    fgr = cfg.plan.f_gr_hz if args.fgr is None else args.fgr  # the configuration's [plan] unless given
+    f_gr = None if fgr <= 0 else fgr
     print(
         f"loadersim {__version__}: {ride.source}, {ride.duration_s:.1f} s → plan (f_gr = {f_gr} Hz) → closed loop "
         f"→ study → report in {args.out}  [{cfg.source}]",
@@ -216,7 +217,9 @@ def build_parser() -> argparse.ArgumentParser:
     demo.add_argument("--ride", help="an IMU log (CSV, docs/ride-log.md) instead of the synthetic ride")
     demo.add_argument("--units", help="units of the log, e.g. omega=deg/s,accel=g,t=ms,angle=deg")
     demo.add_argument("--imu-point", help="the IMU's position in the loader frame, x,y,z in m")
-    demo.add_argument("--fgr", type=float, default=8.0, help="low-pass limit f_gr, Hz (0: none; default 8)")
+    demo.add_argument(
+        "--fgr", type=float, help="low-pass limit f_gr, Hz (0: none; default: the config's plan.f_gr_hz, 8)"
+    )
     demo.add_argument("--duration", type=float, help="seconds of ride (synthetic default 120; a log is cut)")
     demo.add_argument("--seed", type=int, help="seed of the synthetic ride (default: the calibrated drive's)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")

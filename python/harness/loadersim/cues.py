@@ -10,8 +10,9 @@ Signals are compared over the ride (t ≥ 0) with their means removed (the +g of
 correlation, and the ratio of platform to loader RMS in octave bands from 0.5 to 16 Hz.
 
 The false lateral cue. The four-bar's rocker swing moves O_k sideways while it rolls the cab (docs/
-kinematics.md): the platform's kinematic lateral acceleration (R_pᵀ·a_Ok)_y is a specific force the loader's cab
-does not get from the same roll. It is reported beside the loader's own lateral specific force.
+kinematics.md), about an instantaneous centre above O_k: the platform's whole kinematic lateral acceleration at
+O_k, (R_pᵀ·a_Ok)_y (sway and the rotation about that centre; the tilt part of f_y is gravity), is a specific force
+the loader's cab does not get from the same roll. It is reported beside the loader's own lateral specific force.
 """
 
 from __future__ import annotations
@@ -39,37 +40,57 @@ def platform_cues(mech: Mechanism, s: np.ndarray, s_dot: np.ndarray, s_ddot: np.
     return {"omega": to_p(m["omega"]), "f": to_p(m["a_com"] - g), "a_kin": to_p(m["a_com"])}
 
 
+def _segment(n: int, fs: float) -> int:
+    """Welch segment: the largest power of two up to 16 s of samples (8.2 s, 0.12 Hz bins at 2 kHz)."""
+    return int(min(n, 2 ** int(np.floor(np.log2(16 * fs)))))
+
+
+def _bands(f: np.ndarray):
+    return [(f >= fc / np.sqrt(2)) & (f < fc * np.sqrt(2)) for fc in OCTAVE_CENTRES_HZ]
+
+
 def _band_rms(x: np.ndarray, fs: float) -> tuple[np.ndarray, np.ndarray]:
     """RMS of x in each octave band (Welch PSD integrated over fc/√2 … fc·√2), and the whole-signal RMS."""
     from scipy import signal
 
-    nper = int(min(x.size, 2 ** int(np.floor(np.log2(16 * fs)))))  # ≈16 s segments: 0.06 Hz resolution at 2 kHz
-    f, pxx = signal.welch(x - x.mean(), fs=fs, nperseg=nper)
+    f, pxx = signal.welch(x - x.mean(), fs=fs, nperseg=_segment(x.size, fs))
     df = f[1] - f[0]
-    out = []
-    for fc in OCTAVE_CENTRES_HZ:
-        band = (f >= fc / np.sqrt(2)) & (f < fc * np.sqrt(2))
-        out.append(np.sqrt(np.sum(pxx[band]) * df))
-    return np.array(out), float(np.std(x))
+    return np.array([np.sqrt(np.sum(pxx[b]) * df) for b in _bands(f)]), float(np.std(x))
+
+
+def _band_coherent_gain(x: np.ndarray, y: np.ndarray, fs: float) -> np.ndarray:
+    """Re(Σ S_xy) / Σ S_xx over each octave band: the part of y that reproduces x in phase, per unit of x. It is 1
+    where the loader's cue is reproduced; lag, loss and motion that x does not have lower it, and a cue given the
+    wrong way round makes it negative."""
+    from scipy import signal
+
+    nper = _segment(x.size, fs)
+    f, sxy = signal.csd(x - x.mean(), y - y.mean(), fs=fs, nperseg=nper)
+    _, sxx = signal.welch(x - x.mean(), fs=fs, nperseg=nper)
+    return np.array([np.sum(sxy[b]).real / np.sum(sxx[b]) if np.sum(sxx[b]) > 0 else np.nan for b in _bands(f)])
 
 
 @dataclass
 class CueFidelity:
     """Per channel (omega_x, omega_y, omega_z, f_x, f_y, f_z): RMS, correlation and octave-band ratios."""
 
-    channels: dict[str, dict]  # name → rms_loader, rms_platform, rms_error, correlation, band_ratio (6)
+    channels: dict[str, dict]  # name → rms_loader, rms_platform, rms_error, correlation, band_ratio (6),
+    #                            band_gain_coherent (6)
     false_lateral: dict  # rms/peak of the platform's kinematic lateral acceleration at O_k, the loader's f_y
     point: str  # which points were compared
 
     def table(self) -> str:
         head = (
             f"{'channel':<9}{'unit':>7}{'loader RMS':>12}{'platform RMS':>14}{'error RMS':>11}{'corr':>7}  "
-            + "".join(f"{fc:>6g}Hz" for fc in OCTAVE_CENTRES_HZ)
+            + "".join(f"{fc:>10g}Hz" for fc in OCTAVE_CENTRES_HZ)
         )
-        lines = [head]
+        lines = ["octave bands: in-phase gain Re ΣS_xy / ΣS_xx (RMS ratio platform/loader in brackets)", head]
         for name, c in self.channels.items():
             unit = UNITS[name.split("_")[0]]
-            bands = "".join(f"{r:>8.2f}" for r in c["band_ratio"])
+            bands = "".join(
+                f"{g:>6.2f}({r:.2f})" if np.isfinite(r) else f"{'–':>12}"
+                for g, r in zip(c["band_gain_coherent"], c["band_ratio"], strict=True)
+            )
             lines.append(
                 f"{name:<9}{unit:>7}{c['rms_loader']:>12.3f}{c['rms_platform']:>14.3f}{c['rms_error']:>11.3f}"
                 f"{c['correlation']:>7.2f}  {bands}"
@@ -91,12 +112,14 @@ def compare(t: np.ndarray, loader: dict[str, np.ndarray], platform: dict[str, np
         with np.errstate(divide="ignore", invalid="ignore"):  # no ratio where the loader has < 1 % of its RMS
             ratio = np.where(bl > max(0.01 * rl, 1e-12), bp / bl, np.nan)
         corr = float(np.corrcoef(a, b)[0, 1]) if rl > 0 and rp > 0 else float("nan")
+        gain = np.where(np.isfinite(ratio), _band_coherent_gain(a, b, fs), np.nan)
         channels[name] = {
             "rms_loader": rl,
             "rms_platform": rp,
             "rms_error": float(np.std(a - b)),
             "correlation": corr,
             "band_ratio": ratio.tolist(),
+            "band_gain_coherent": gain.tolist(),
         }
     ak = platform["a_kin"][:, 1]
     false_lateral = {

@@ -15,7 +15,7 @@ The reference the controller gets:
      returns to the middle), scaled about the middle, clamped to the workspace box (counted);
   7. the inverse position problem, then the supervisor's own pass-through governor (cpp/controller/governor.hpp)
      with the planner's limits — the workspace lengths, and ``velocity_fraction``/``accel_fraction`` of the
-     supervisor's velocity and acceleration limits, so that the supervisor, 2 mm further out and 10 % higher,
+     supervisor's velocity and acceleration limits, so that the supervisor, 2 mm further out and 11 % higher,
      has nothing left to do. Every sample a limit acts on is counted per actuator and limit;
   8. its forces and powers, what the hardware must deliver.
 
@@ -132,6 +132,10 @@ def _reference(
     roll_max, pitch_max = mech.workspace
     events["workspace_roll_samples"] = int(np.count_nonzero(np.abs(r) > roll_max))
     events["workspace_pitch_samples"] = int(np.count_nonzero(np.abs(p) > pitch_max))
+    events["workspace_clamp_max_deg"] = [  # how far beyond the box the clamped samples were
+        float(np.degrees(max(np.max(np.abs(r)) - roll_max, 0.0))),
+        float(np.degrees(max(np.max(np.abs(p)) - pitch_max, 0.0))),
+    ]
     r, p = np.clip(r, -roll_max, roll_max), np.clip(p, -pitch_max, pitch_max)
     s_d = mech.inverse(r, p)
     v_d = _gradient(s_d, dt)
@@ -145,7 +149,8 @@ def _reference(
     # every sample the governor set rather than passed through: at a limit, or catching up after one
     events["limited_samples"] = [int(np.count_nonzero(acted[:, i])) for i in range(2)]
     events["samples"] = int(s.shape[0])
-    events["max_deviation_m"] = np.max(np.abs(s - s_d), axis=0).tolist()  # applied vs asked, after washout/scale
+    # the governor's share: applied vs asked (the workspace clamp's share is workspace_clamp_max_deg)
+    events["max_deviation_m"] = np.max(np.abs(s - s_d), axis=0).tolist()
     events["washout_hz"] = settings.washout_hz
     events["scale"] = [settings.roll_scale, settings.pitch_scale]
     force = mech.inverse_dynamics(s, v, a)
@@ -202,7 +207,9 @@ def plan(ride: Ride, f_gr_hz=_FROM_CONFIG, cfg: Config | None = None, *, rate_hz
             mech.neutral_lengths(), np.ascontiguousarray(w), dt, "platform"
         )
     except ValueError as e:
-        k = int(str(e).split()[1]) if str(e).startswith("sample ") else 0
+        if not str(e).startswith("sample "):
+            raise
+        k = int(str(e).split()[1])
         raise ValueError(
             f"{ride.source}: the paper's kinematic plan leaves the reachable set at t = {t[k]:.3f} s ({e}); the "
             f"ride tilts further than the platform can: scale it or raise drift_hz"

@@ -72,8 +72,9 @@ def _fig_ride(job, out):
         ax[0].plot(r.t, r.omega[:, k], lw=0.5, label=lab)
     ax[0].set_ylabel("angular velocity, rad/s")
     ax[0].legend(loc="upper right", fontsize=8)
-    for k, lab in enumerate(("f_x", "f_y", "f_z − g")):
-        ax[1].plot(r.t, r.accel[:, k] - (9.81 if k == 2 else 0.0), lw=0.5, label=lab)
+    g = job.cfg.mechanism.gravity_mps2
+    for k, lab in enumerate(("f_x", "f_y", f"f_z − {g:g}")):
+        ax[1].plot(r.t, r.accel[:, k] - (g if k == 2 else 0.0), lw=0.5, label=lab)
     ax[1].set_ylabel("specific force at the IMU, m/s²")
     ax[1].legend(loc="upper right", fontsize=8)
     ax[2].plot(r.t, np.degrees(roll), label="roll")
@@ -107,7 +108,7 @@ def _fig_ride_spectra(job, out):
         a.set_xlabel("frequency, Hz (dashed: 8 Hz)")
         a.legend(fontsize=8)
     ax[0].set_title("angular velocity (cf. paper Fig. 4)")
-    ax[1].set_title("acceleration at P1 (cf. paper Fig. 5)")
+    ax[1].set_title("specific force at the IMU point P1 (cf. paper Fig. 5)")
     return _save(fig, out, "ride_spectra.png")
 
 
@@ -161,7 +162,7 @@ def _fig_actuators(job, out):
         cap_up = capability(job.cfg, i, np.ones_like(res.s_dot[:, i]), res.s_dot[:, i])
         cap_dn = capability(job.cfg, i, -np.ones_like(res.s_dot[:, i]), res.s_dot[:, i])
         a.plot(p.t, cap_up / 1e3, color="r", lw=0.6, label="capability at that velocity")
-        a.plot(p.t, cap_dn / 1e3, color="r", lw=0.6)
+        a.plot(p.t, -cap_dn / 1e3, color="r", lw=0.6)  # capability is a magnitude: pulling is negative force
         a.set_ylabel("force, kN")
         a.legend(fontsize=8)
         a = ax[3, i]
@@ -247,12 +248,13 @@ def _fig_cue_bands(job, out):
     names = [n for n in ("omega_x", "omega_y", "f_x", "f_y", "f_z") if n in fid.channels]
     wdt = 0.8 / len(names)
     for k, n in enumerate(names):
-        ax.bar(x + k * wdt, fid.channels[n]["band_ratio"], wdt, label=n)
+        bars = ax.bar(x + k * wdt, fid.channels[n]["band_gain_coherent"], wdt, label=n)
+        ax.plot(x + k * wdt, fid.channels[n]["band_ratio"], "v", color=bars.patches[0].get_facecolor(), ms=5)
     ax.axhline(1.0, color="k", lw=0.8)
     ax.set_xticks(x + 0.4 - wdt / 2, [f"{f:g}" for f in OCTAVE_CENTRES_HZ])
     ax.set_xlabel("octave band centre, Hz")
-    ax.set_ylabel("platform RMS / loader RMS, 1")
-    ax.set_title("cue fidelity by octave band (1 = the loader's cue reproduced)")
+    ax.set_ylabel("in-phase gain Re ΣS_xy / ΣS_xx, 1 (▼ RMS ratio)")
+    ax.set_title("cue fidelity by octave band: bars, the loader's cue reproduced in phase (1 = all of it)")
     ax.legend(fontsize=8)
     return _save(fig, out, "cue_bands.png")
 
@@ -265,18 +267,18 @@ def _fig_transfer(job, out):
     ax[0].semilogx(f, 20 * np.log10(np.abs(tm["filter"])), "k", lw=1, label="filters alone (drift, f_gr, washout)")
     for key, style in (("roll", "-"), ("pitch", "--")):
         ax[0].semilogx(f, 20 * np.log10(np.abs(tm[key])), style, label=f"{key}: filters × servo (model)")
-        ax[1].semilogx(f, np.degrees(np.unwrap(np.angle(tm[key]))), style, label=f"{key}: model")
+        ax[1].semilogx(f, np.degrees(np.angle(tm[key])), style, label=f"{key}: model")
         m = tq[key]  # the run's estimate, shown where the loader's motion explains the platform's (coherence ≥ 0.5)
         keep = (m["f_hz"] >= 0.1) & (m["f_hz"] <= 30) & (m["coherence"] >= 0.5)
         ax[0].semilogx(m["f_hz"][keep], 20 * np.log10(np.abs(m["h"][keep])), ".", ms=3, label=f"{key}: measured")
         ax[1].semilogx(m["f_hz"][keep], np.degrees(np.angle(m["h"][keep])), ".", ms=3, label=f"{key}: measured")
         band = (m["f_hz"] >= 0.1) & (m["f_hz"] <= 30)
         ax[2].semilogx(m["f_hz"][band], m["coherence"][band], style, lw=0.8, label=key)
-    ax[1].semilogx(f, np.degrees(np.unwrap(np.angle(tm["filter"]))), "k", lw=1, label="filters alone")
+    ax[1].semilogx(f, np.degrees(np.angle(tm["filter"])), "k", lw=1, label="filters alone")
     ax[0].set_ylabel("gain, dB")
     ax[0].set_ylim(-30, 6)
     ax[1].set_ylabel("phase, deg")
-    ax[1].set_ylim(-240, 60)
+    ax[1].set_ylim(-180, 180)
     ax[2].set_ylabel("coherence, 1")
     ax[2].set_xlabel("frequency, Hz")
     for a in ax:
@@ -379,8 +381,8 @@ def _jsonable(x):
         return [_jsonable(v) for v in x]
     if isinstance(x, np.ndarray):
         return _jsonable(x.tolist())
-    if isinstance(x, (np.floating, float)):
-        return None if not np.isfinite(x) else float(x)
+    if isinstance(x, (np.floating, float)):  # JSON has no inf or nan: written as strings, never as missing data
+        return float(x) if np.isfinite(x) else str(float(x))
     if isinstance(x, np.integer):
         return int(x)
     return x
@@ -403,12 +405,14 @@ def _write_tables(job, out: Path) -> None:
         w.writerow(
             ["channel", "rms_loader", "rms_platform", "rms_error", "correlation"]
             + [f"band_ratio_{f:g}hz" for f in OCTAVE_CENTRES_HZ]
+            + [f"band_gain_coherent_{f:g}hz" for f in OCTAVE_CENTRES_HZ]
         )
         for n, c in job.fidelity.channels.items():
             w.writerow(
                 [n]
                 + [f"{c[k]:.6g}" for k in ("rms_loader", "rms_platform", "rms_error", "correlation")]
                 + [f"{v:.6g}" for v in c["band_ratio"]]
+                + [f"{v:.6g}" for v in c["band_gain_coherent"]]
             )
     p, res = job.plan, job.sim
     cols = {
@@ -529,7 +533,8 @@ def _html(job, out: Path, table: str) -> str:
             body.append(f"<p>{esc(job.fidelity.point)}. Means removed.</p>")
             body.append("<pre>" + esc(job.fidelity.table()) + "</pre>")
             body.append(
-                f"<p>False lateral cue: the four-bar's sway gives O_k a lateral acceleration of "
+                f"<p>False lateral cue: the platform's kinematic lateral acceleration at O_k (the four-bar's sway "
+                f"and its roll about a centre above O_k) is "
                 f"{fl['sway_rms_mps2']:.3f} m/s² RMS ({fl['sway_peak_mps2']:.2f} peak), "
                 f"{100 * fl['sway_share_of_platform_f_y']:.0f} % of the platform's lateral specific force RMS "
                 f"({fl['platform_f_y_rms_mps2']:.3f}); the loader's is {fl['loader_f_y_rms_mps2']:.3f} m/s² RMS. "

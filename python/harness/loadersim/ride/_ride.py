@@ -70,6 +70,12 @@ class Ride:
             self.cab_point_m = np.asarray(self.cab_point_m, dtype=float)
             if self.cab_point_m.shape != (3,):
                 raise ValueError(f"{self.source}: cab_point_m must have shape (3,), got {self.cab_point_m.shape}")
+        for name in ("t", "omega", "accel", "roll", "pitch", "imu_point_m", "cab_point_m"):
+            v = getattr(self, name)
+            if v is not None and not np.all(np.isfinite(v)):
+                bad_rows = (~np.isfinite(np.asarray(v).reshape(v.shape[0], -1))).any(axis=1)
+                k = int(np.flatnonzero(bad_rows)[0])
+                raise ValueError(f"{self.source}: {name}: sample {k} is not finite (read_csv repairs or refuses these)")
         if np.any(np.diff(self.t) <= 0):
             k = int(np.flatnonzero(np.diff(self.t) <= 0)[0])
             raise ValueError(f"{self.source}: t must increase strictly: t[{k + 1}] = {self.t[k + 1]} ≤ t[{k}]")

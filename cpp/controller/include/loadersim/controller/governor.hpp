@@ -25,12 +25,14 @@ struct GovernorLimits {
   double a_max_mps2 = 0;            // |a| bound (also the braking rate before a stroke limit)
 };
 
-/// Second-order governor for one axis, one sample of dt. Follows (s_d, v_d, a_d) by a critically-damped
-/// (ζ = 0.9) tracking law of `bandwidth_hz`,
-///   a = a_d + 2ζω (v_d − v) + ω² (s_d − s),  clamped to ±a_max (and to a_prev ± j_max·dt when j_max > 0),
+/// Second-order governor for one axis, one sample of dt. (s, v) is the last applied sample; (s_d, v_d, a_d) the
+/// input for the new one. It follows the input by a well-damped (ζ = 0.9) tracking law of `bandwidth_hz` on the
+/// error at the new sample, predicted from the last one (ŝ = s + v·dt, v̂ = v + a_d·dt),
+///   a = a_d + 2ζω (v_d − v̂) + ω² (s_d − ŝ),  clamped to ±a_max (and to a_prev ± j_max·dt when j_max > 0),
 /// then held inside the velocity envelope |v| ≤ min(v_max, √(2 a_max · room to the limit)) judged at the
 /// predicted next position, and integrated by the trapezoid rule. (s, v) is the governor's state; a_out the
 /// acceleration it applied. Returns the mask of GovernorActed bits (position, velocity, acceleration).
+/// Stability at the sample rate needs ω·dt well below 1 (25 Hz at 2 kHz: ω·dt = 0.08).
 inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, double a_d,
                   const GovernorLimits& lim, double dt, double a_prev = 0.0, double j_max = 0.0,
                   double bandwidth_hz = 25.0) noexcept {
@@ -39,7 +41,10 @@ inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, d
   if (s_d > smax) s_d = smax, v_d = std::min(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
   if (s_d < smin) s_d = smin, v_d = std::max(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
   const double w = 2.0 * 3.141592653589793 * bandwidth_hz;  // the governor's own tracking bandwidth
-  double a = a_d + 2.0 * 0.9 * w * (v_d - v) + w * w * (s_d - s);
+  // The error is taken at the sample being computed: on a settled track the output then equals the input at the
+  // same sample (not the next one), and the hand-back test of track_reference can pass while the input moves.
+  const double s_hat = s + v * dt, v_hat = v + a_d * dt;
+  double a = a_d + 2.0 * 0.9 * w * (v_d - v_hat) + w * w * (s_d - s_hat);
   if (a > amax) a = amax, acted |= kGovernedAcceleration;
   if (a < -amax) a = -amax, acted |= kGovernedAcceleration;
   if (j_max > 0) a = std::clamp(a, a_prev - j_max * dt, a_prev + j_max * dt);  // smooth starts of a park or ramp
