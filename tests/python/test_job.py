@@ -75,3 +75,23 @@ def test_the_platform_reproduces_the_loader_rates_below_the_cut_off(job):
         command = job.plan.omega_filtered[m, k]
         assert np.corrcoef(command, platform)[0, 1] > 0.98
         assert 0.2 < fid.channels[name]["correlation"] <= np.corrcoef(loader, command)[0, 1] + 0.01
+
+
+def test_a_park_during_the_ride_is_reported_and_tracking_is_taken_before_it():
+    # A following-error bound tighter than the servo's error on this ride (0.08 mm against peaks of 0.11 mm): the
+    # supervisor parks during the ride. The job says when and why, measures tracking only over the engaged part,
+    # and the summary shows it first.
+    from loadersim import Config
+    from loadersim.report import summary_table
+
+    cfg = Config.default()
+    cfg.supervisor.following_error_m = 8e-5
+    job = run_job(random_ride(duration_s=6.0), cfg, 8.0, study_grid=(7.0,), progress=False)
+    f = job.figures
+    assert f["final_state"] in ("PARKING", "PARKED") and "following_error" in f["faults"]
+    assert f["left_engaged_at_s"] is not None and 0.0 < f["left_engaged_at_s"] < 6.0
+    assert 0.0 < f["engaged_share"] < 1.0
+    # before the trip the error was inside the bound (the trip sample itself may exceed it by one step of growth;
+    # the supervisor judges the measured length, 2 µm noise)
+    assert max(f["tracking_max_mm"]) <= 0.08 + 0.005
+    assert summary_table(job).splitlines()[1].startswith("!! the supervisor left ENGAGED at t = ")

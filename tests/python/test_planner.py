@@ -247,3 +247,49 @@ def test_the_default_drive_fits_the_platform_without_a_limit(default_drive):
     assert ev["workspace_roll_samples"] == ev["workspace_pitch_samples"] == 0
     assert ev["limited_samples"] == [0, 0]
     assert p.notes["paper_outside_end_stops_samples"] == [0, 0]
+
+
+def test_the_force_limited_acceleration_leaves_the_share_of_capability_it_promises(mech):
+    # At the acceleration the planner allows, at its velocity limit, at every pose of the box, both actuators
+    # accelerating together: the force the motion needs (inverse dynamics) stays within force_fraction of what the
+    # actuator can give at that velocity (sizing.capability), and the bound is tight at the worst pose.
+    from loadersim.planner import force_limited_accel
+    from loadersim.sizing import capability
+
+    cfg = loadersim.Config.default()
+    v_max = np.array([0.72, 0.54])
+    f = 0.75
+    a = force_limited_accel(cfg, mech, v_max, f, grid=5)
+    roll_max, pitch_max = mech.workspace
+    r, p = np.meshgrid(np.linspace(-roll_max, roll_max, 5), np.linspace(-pitch_max, pitch_max, 5))
+    s = mech.inverse(r.ravel(), p.ravel())
+    worst = np.zeros(2)
+    for sign in ((1, 1), (1, -1), (-1, 1), (-1, -1)):
+        acc = np.tile(a * np.array(sign), (s.shape[0], 1))
+        # inertial part at the velocity limit is (almost) the same as at rest for this platform: velocities enter
+        # through Coriolis terms only; take them at rest and the capability at the limit velocity
+        F = mech.inverse_dynamics(s, 0 * s, acc)
+        for i in range(2):
+            cap = np.minimum(
+                capability(cfg, i, np.ones(1), np.array([v_max[i]]))[0],
+                capability(cfg, i, -np.ones(1), np.array([-v_max[i]]))[0],
+            )
+            worst[i] = max(worst[i], np.max(np.abs(F[:, i])) / cap)
+    assert np.all(worst <= f + 1e-9)
+    assert np.all(worst > 0.9 * f)  # and not far below it: the bound is the binding one
+
+
+def test_a_rough_fast_drive_is_limited_by_the_planner_and_never_trips_the_supervisor():
+    # Class G at 3 m/s: the loader tilts beyond the workspace box and faster than the hydraulics can follow. The
+    # planner clamps and governs (counted); the closed loop stays ENGAGED with no fault and no supervisor clamp.
+    ride = loadersim.ride.synthetic(12.0, terrain_class="G", speed_mps=3.0)
+    cfg = loadersim.Config.default()
+    p = plan(ride, 8.0, cfg)
+    ev = p.reference.events
+    assert ev["workspace_roll_samples"] > 0 and sum(ev["acceleration_samples"]) > 0
+    ref = p.reference
+    res = loadersim.Simulator(cfg).run(p.t, ref.s, ref.s_dot, ref.s_ddot)
+    assert res.ok and res.faults[-1] == 0 and all(s == "ENGAGED" for s in res.state_names()[-10:])
+    sup = res.events
+    assert sum(sup["clamp_velocity"]) == sum(sup["clamp_acceleration"]) == sum(sup["clamp_position"]) == 0
+    assert np.max(np.abs(res.s - ref.s)) < 2e-3  # m: it follows what it was given

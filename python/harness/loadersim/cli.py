@@ -101,6 +101,10 @@ def cmd_demo(args: argparse.Namespace) -> int:
         seed = None
     else:
         kw = {} if args.seed is None else {"seed": args.seed}
+        if args.terrain:
+            kw["terrain_class"] = args.terrain
+        if args.speed is not None:
+            kw["speed_mps"] = args.speed
         ride = rides.synthetic(args.duration if args.duration is not None else 120.0, **kw)
         seed = ride.meta.get("seed", args.seed)
     fgr = cfg.plan.f_gr_hz if args.fgr is None else args.fgr  # the configuration's [plan] unless given
@@ -222,6 +226,8 @@ def build_parser() -> argparse.ArgumentParser:
     )
     demo.add_argument("--duration", type=float, help="seconds of ride (synthetic default 120; a log is cut)")
     demo.add_argument("--seed", type=int, help="seed of the synthetic ride (default: the calibrated drive's)")
+    demo.add_argument("--terrain", help="ISO 8608 class A..H of the synthetic ride (default: the calibrated drive's)")
+    demo.add_argument("--speed", type=float, help="driving speed of the synthetic ride, m/s (default 1.5)")
     demo.add_argument("--out", default="out/demo", help="output folder (default: out/demo)")
     demo.add_argument("--quiet", action="store_true", help="no progress bar")
     demo.set_defaults(func=cmd_demo)

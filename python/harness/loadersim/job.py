@@ -20,7 +20,7 @@ from .mechanism import Mechanism
 from .planner import STUDY_GRID_HZ, plan, study
 from .ride import Ride
 from .settings import Config
-from .simulator import STATES, Simulator
+from .simulator import STATES, Simulator, fault_names
 
 __all__ = ["JobResult", "Progress", "config_hash", "run_job"]
 
@@ -109,15 +109,21 @@ def _figures(cfg: Config, mech: Mechanism, p, res, mask) -> dict:
 
     ref = p.reference
     sup = Simulator(cfg)._core.supervisor_params
-    e = res.s[mask] - ref.s[mask]
-    roll_err = np.degrees(res.roll[mask] - ref.roll[mask])
-    pitch_err = np.degrees(res.pitch[mask] - ref.pitch[mask])
+    # Tracking is measured while the servo follows the plan (ENGAGED); if the supervisor parked, say when and why.
+    engaged_state = STATES.index("ENGAGED")
+    engaged = mask & (res.state == engaged_state)
+    left = np.flatnonzero(res.state != engaged_state)  # the lead-in included
+    e = res.s[engaged] - ref.s[engaged]
+    roll_err = np.degrees(res.roll[engaged] - ref.roll[engaged])
+    pitch_err = np.degrees(res.pitch[engaged] - ref.pitch[engaged])
     force, sd = res.force[mask], res.s_dot[mask]
     cap = np.column_stack([capability(cfg, i, force[:, i], sd[:, i]) for i in range(2)])
     with np.errstate(divide="ignore", invalid="ignore"):
         use = np.where(cap > 0, np.abs(force) / cap, np.inf)
     power = force * sd
     ends = mech.end_stops
+    if not np.any(engaged):  # parked before the ride began: no tracking to measure
+        e = roll_err = pitch_err = np.full((1, 2), np.nan)
     return {
         "tracking_rms_mm": (1e3 * np.sqrt(np.mean(e**2, axis=0))).tolist(),
         "tracking_max_mm": (1e3 * np.max(np.abs(e), axis=0)).tolist(),
@@ -142,6 +148,9 @@ def _figures(cfg: Config, mech: Mechanism, p, res, mask) -> dict:
         "supervisor_events": {k: (list(v) if isinstance(v, tuple) else v) for k, v in res.events.items()},
         "status": res.status,
         "final_state": STATES[int(res.state[-1])] if res.ok else res.status,
+        "faults": fault_names(int(res.faults[-1])),
+        "engaged_share": float(np.count_nonzero(engaged) / max(np.count_nonzero(mask), 1)),
+        "left_engaged_at_s": float(p.t[left[0]]) if left.size else None,
     }
 
 

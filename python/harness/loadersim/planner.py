@@ -105,16 +105,53 @@ def _gradient(x: np.ndarray, dt: float) -> np.ndarray:
     return np.gradient(x, dt, axis=0, edge_order=2)
 
 
+def force_limited_accel(cfg: Config, mech: Mechanism, v_max_mps, force_fraction: float, grid: int = 5) -> np.ndarray:
+    """The acceleration (2,) m/s² each actuator can give the platform anywhere in the workspace box while moving at
+    v_max_mps, with `force_fraction` of its force capability: (f·F_cap − max|F_static|) / max(|M_ii| + |M_ij|).
+
+    F_cap is the smaller of pushing while extending and pulling while retracting at v_max (sizing.capability: the
+    supply pressure less the valve drops its flow needs); F_static holds the pose; M is the actuator-space mass
+    matrix, its row sum covering the other actuator accelerating as hard. Worst case over a grid × grid of poses."""
+    from .sizing import capability
+
+    roll_max, pitch_max = mech.workspace
+    r, p = np.meshgrid(np.linspace(-roll_max, roll_max, grid), np.linspace(-pitch_max, pitch_max, grid))
+    s = mech.inverse(r.ravel(), p.ravel())
+    zero = np.zeros_like(s)
+    f_static = np.max(np.abs(mech.inverse_dynamics(s, zero, zero)), axis=0)
+    M = np.abs(mech.mass_matrix(s))
+    out = np.empty(2)
+    for i in range(2):
+        v = float(v_max_mps[i])
+        f_cap = min(
+            float(capability(cfg, i, np.array([1.0]), np.array([v]))[0]),
+            float(capability(cfg, i, np.array([-1.0]), np.array([-v]))[0]),
+        )
+        budget = force_fraction * f_cap - f_static[i]
+        out[i] = max(budget, 0.0) / float(np.max(M[:, i, 0] + M[:, i, 1]))
+    return out
+
+
 def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> dict:
     from .simulator import Simulator
 
     sup = Simulator(cfg)._core.supervisor_params
     ws = mech.workspace_lengths()
+    v_max = settings.velocity_fraction * np.asarray(sup.velocity_limit_mps)
+    a_sup = settings.accel_fraction * np.asarray(sup.accel_limit_mps2)
+    a_force = force_limited_accel(cfg, mech, v_max, settings.force_fraction)
+    if np.any(a_force <= 0):
+        raise ValueError(
+            f"plan.force_fraction = {settings.force_fraction}: no force is left to accelerate the platform "
+            f"(the static load takes it all); raise it or check the hydraulics"
+        )
     return {
         "s_min_m": np.maximum(ws[:, 0], np.asarray(sup.soft_min_m)),
         "s_max_m": np.minimum(ws[:, 1], np.asarray(sup.soft_max_m)),
-        "v_max_mps": settings.velocity_fraction * np.asarray(sup.velocity_limit_mps),
-        "a_max_mps2": settings.accel_fraction * np.asarray(sup.accel_limit_mps2),
+        "v_max_mps": v_max,
+        "a_max_mps2": np.minimum(a_sup, a_force),
+        "a_supervisor_share_mps2": a_sup,  # the two bounds the acceleration limit is the smaller of
+        "a_force_mps2": a_force,
     }
 
 
@@ -143,7 +180,7 @@ def _reference(
     lim = _governor_limits(cfg, mech, settings)
     s, v, a, acted = _core.govern_reference(
         s_d, v_d, a_d, lim["s_min_m"], lim["s_max_m"], lim["v_max_mps"], lim["a_max_mps2"], dt
-    )
+    )  # a_max_mps2: the smaller of the supervisor share and the force-derived bound
     for bit, name in ((1, "position"), (2, "velocity"), (4, "acceleration"), (8, "jump")):
         events[f"{name}_samples"] = [int(np.count_nonzero(acted[:, i] & bit)) for i in range(2)]
     # every sample the governor set rather than passed through: at a limit, or catching up after one

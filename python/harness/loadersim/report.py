@@ -367,10 +367,17 @@ def summary_table(job) -> str:
             f"{sup['clamp_velocity'][i]:>6d}/{sup['clamp_acceleration'][i]:d}/{sup['clamp_position'][i]:<6d}"
             for i in range(2)
         )
-        + f"  final state {f['final_state']}, faults {sup['faults']:#x}",
+        + f"  final state {f['final_state']}, faults {sup['faults']:#x} {', '.join(f['faults']) or ''}",
         f"{'roll / pitch error RMS, deg':<44}{f['roll_error_rms_deg']:>16.4f}{f['pitch_error_rms_deg']:>16.4f}",
         "power unit: " + h.table().replace("\n", "\n            "),
     ]
+    if f["left_engaged_at_s"] is not None:
+        lines.insert(
+            1,
+            f"!! the supervisor left ENGAGED at t = {f['left_engaged_at_s']:.3f} s "
+            f"({', '.join(f['faults']) or 'no fault'}): tracking is over the "
+            f"{100 * f['engaged_share']:.1f} % of the ride before that",
+        )
     return "\n".join(lines)
 
 

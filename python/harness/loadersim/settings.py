@@ -32,7 +32,8 @@ class PlanSettings:
     roll_scale: float = 1.0  # reference layer: motion scaling of roll about the middle
     pitch_scale: float = 1.0  # ... and of pitch
     velocity_fraction: float = 0.9  # planner's velocity limit as a fraction of supervisor.velocity_limit_mps
-    accel_fraction: float = 0.9  # planner's acceleration limit as a fraction of supervisor.accel_limit_mps2
+    accel_fraction: float = 0.9  # planner's acceleration limit as a fraction of supervisor.accel_limit_mps2 ...
+    force_fraction: float = 0.75  # ... and no more than leaves this share of the actuator's force for the motion
     lead_in_s: float = 1.0  # the servo holds the middle this long before the ride starts (engaged, at rest)
 
     def validate(self, where: str = "plan") -> None:
@@ -50,7 +51,7 @@ class PlanSettings:
         for key in ("roll_scale", "pitch_scale"):
             if not (np.isfinite(getattr(self, key)) and 0 < getattr(self, key) <= 2):
                 bad(key, "must be in (0, 2]")
-        for key in ("velocity_fraction", "accel_fraction"):
+        for key in ("velocity_fraction", "accel_fraction", "force_fraction"):
             if not (np.isfinite(getattr(self, key)) and 0 < getattr(self, key) <= 1):
                 bad(key, "must be in (0, 1]: the planner stays inside the supervisor's limits")
         if not (np.isfinite(self.lead_in_s) and 0 <= self.lead_in_s <= 60):
@@ -130,6 +131,7 @@ _PLAN = [
     ("pitch_scale", "pitch_scale", "f"),
     ("velocity_fraction", "velocity_fraction", "f"),
     ("accel_fraction", "accel_fraction", "f"),
+    ("force_fraction", "force_fraction", "f"),
     ("lead_in_s", "lead_in_s", "f"),
 ]
 _SIMULATION = [

@@ -13,9 +13,30 @@ from . import _core
 from .config import ConfigFileError
 from .settings import Config
 
-__all__ = ["SimulationResult", "Simulator"]
+__all__ = ["FAULTS", "SimulationResult", "Simulator", "fault_names"]
 
 STATES = ("OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD")
+# The latched fault word's bits, in order (cpp/controller/include/loadersim/controller/supervisor.hpp).
+FAULTS = (
+    "input_non_finite",
+    "reference_non_finite",
+    "displacement_range",
+    "displacement_rate",
+    "displacement_stuck",
+    "pressure_range",
+    "supply_lost",
+    "following_error",
+    "overrun",
+    "pressure_high",
+    "engage_timeout",
+)
+
+
+def fault_names(word: int) -> list[str]:
+    """The names of the bits set in a latched fault word."""
+    names = [name for bit, name in enumerate(FAULTS) if int(word) >> bit & 1]
+    rest = int(word) & ~((1 << len(FAULTS)) - 1)
+    return names + ([f"unknown bits {rest:#x}"] if rest else [])
 
 
 @dataclass
