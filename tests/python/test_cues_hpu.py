@@ -158,3 +158,21 @@ def test_a_ride_with_a_non_finite_sample_is_refused():
     w[57, 1] = np.nan
     with pytest.raises(ValueError, match="omega: sample 57 is not finite"):
         Ride(t, w, np.tile([0.0, 0.0, 9.81], (t.size, 1)), [0.0, 0.0, 0.0])
+
+
+def test_resampling_a_log_keeps_an_8_hz_motion():
+    # An 8 Hz rate logged at 100 Hz, put on the 2 kHz plan grid: the cubic spline keeps its amplitude to 0.1 %;
+    # straight lines lose sinc²(8/100) ≈ 2 % of it (the gain of linear interpolation), which is why they are not
+    # the default.
+    t = np.arange(0, 10, 0.01)
+    w = np.column_stack([0.5 * np.sin(2 * np.pi * 8.0 * t), 0 * t, 0 * t])
+    ride = Ride(t, w, np.tile([0.0, 0.0, 9.81], (t.size, 1)), [0.0, 0.0, 0.0])
+    on = ride.resample(2000.0)
+    m = (on.t > 1) & (on.t < 9)
+    exact = 0.5 * np.sin(2 * np.pi * 8.0 * on.t[m])
+    amp = lambda x: np.sqrt(2) * np.std(x)  # noqa: E731
+    assert amp(on.omega[m, 0]) == pytest.approx(0.5, rel=1e-3)
+    assert np.max(np.abs(on.omega[m, 0] - exact)) < 5e-3 * 0.5
+    lin = ride.resample(2000.0, method="linear")
+    assert amp(lin.omega[m, 0]) == pytest.approx(0.5 * np.sinc(0.08) ** 2, rel=0.01)
+    assert on.meta["resampled_by"] == "cubic" and lin.meta["resampled_by"] == "linear"

@@ -169,7 +169,7 @@ def measured_transfer(t, x: np.ndarray, y: np.ndarray, nperseg_s: float = 8.0) -
     nper = int(min(x.size, nperseg_s * fs))
     f, sxy = signal.csd(x, y, fs=fs, nperseg=nper)
     _, sxx = signal.welch(x, fs=fs, nperseg=nper)
-    _, coh = signal.coherence(x, y, fs=fs, nperseg=nper)
-    with np.errstate(divide="ignore", invalid="ignore"):
+    with np.errstate(divide="ignore", invalid="ignore"):  # NaN where a bin holds no power (undefined, not zero)
+        _, coh = signal.coherence(x, y, fs=fs, nperseg=nper)
         h = sxy / sxx
     return {"f_hz": f, "h": h, "coherence": coh}

@@ -100,10 +100,16 @@ class Ride:
         return self.imu_point_m if self.cab_point_m is None else self.cab_point_m
 
     # ---- operations ----------------------------------------------------------------------------------
-    def resample(self, rate_hz: float, duration_s: float | None = None) -> Ride:
-        """The ride on a uniform grid t0 + k/rate_hz (linear interpolation), optionally cut to duration_s."""
+    def resample(self, rate_hz: float, duration_s: float | None = None, method: str = "cubic") -> Ride:
+        """The ride on a uniform grid t0 + k/rate_hz, optionally cut to duration_s.
+
+        method="cubic" (default): a not-a-knot cubic spline through the samples. An 8 Hz motion logged at 100 Hz
+        keeps its amplitude to 0.1 %, where straight lines lose about 2 % (their gain is sinc²(f/f_s)).
+        "linear": straight lines between samples, which never overshoot them."""
         if not (np.isfinite(rate_hz) and rate_hz > 0):
             raise ValueError(f"rate_hz must be positive, got {rate_hz!r}")
+        if method not in ("cubic", "linear"):
+            raise ValueError(f"method must be 'cubic' or 'linear', got {method!r}")
         span = self.duration_s if duration_s is None else min(float(duration_s), self.duration_s)
         n = int(np.floor(span * rate_hz + 1e-9)) + 1
         t = self.t[0] + np.arange(n) / rate_hz
@@ -111,12 +117,17 @@ class Ride:
         def lerp(x):
             if x is None:
                 return None
+            if method == "cubic" and self.n >= 4:
+                from scipy.interpolate import CubicSpline
+
+                return CubicSpline(self.t, x, axis=0)(t)
             if x.ndim == 1:
                 return np.interp(t, self.t, x)
             return np.column_stack([np.interp(t, self.t, x[:, k]) for k in range(x.shape[1])])
 
         meta = dict(self.meta)
         meta["resampled_from_hz"] = self.rate_hz
+        meta["resampled_by"] = method
         return replace(
             self,
             t=t,
