@@ -502,7 +502,7 @@ PYBIND11_MODULE(_core, mod) {
   mod.def(
       "govern_reference",
       [](const Array& s_d, const Array& v_d, const Array& a_d, const Vector2& s_min, const Vector2& s_max,
-         const Vector2& v_max, const Vector2& a_max, double dt) {
+         const Vector2& v_max, const Vector2& a_max, double dt, const Vector2& a_rest, const Vector2& a_drop) {
         // The supervisor's pass-through governor (governor.hpp) over a whole reference, both axes. It starts on
         // the first sample, passing it through, when that sample is inside the limits; otherwise at rest on it
         // (clamped into the stroke), governing. Returns (s, v, a (N, 2), acted (N, 2) GovernorActed masks).
@@ -512,9 +512,11 @@ PYBIND11_MODULE(_core, mod) {
         const double* pa = rows(a_d, n, 2, "a_d");
         if (!(std::isfinite(dt) && dt > 0)) throw py::value_error("dt_s must be positive");
         for (int i = 0; i < 2; ++i)
-          if (!(s_min(i) < s_max(i) && v_max(i) > 0 && a_max(i) > 0))
+          if (!(s_min(i) < s_max(i) && v_max(i) > 0 && a_max(i) > 0 && a_drop(i) >= 0 &&
+                a_rest(i) - a_drop(i) * v_max(i) * v_max(i) > 0))
             throw py::value_error("governor limits of axis " + std::to_string(i) +
-                                  ": need s_min < s_max and positive v_max, a_max");
+                                  ": need s_min < s_max, positive v_max and a_max, a_drop >= 0 and a positive "
+                                  "acceleration envelope at v_max");
         Array s({n, py::ssize_t{2}}), v({n, py::ssize_t{2}}), a({n, py::ssize_t{2}});
         py::array_t<std::int32_t> acted({n, py::ssize_t{2}});
         if (n == 0) return py::make_tuple(s, v, a, acted);
@@ -523,12 +525,12 @@ PYBIND11_MODULE(_core, mod) {
         {
           py::gil_scoped_release release;
           for (int i = 0; i < 2; ++i) {
-            const GovernorLimits lim{s_min(i), s_max(i), v_max(i), a_max(i)};
+            const GovernorLimits lim{s_min(i), s_max(i), v_max(i), a_max(i), a_rest(i), a_drop(i)};
             // the same test as track_reference's, the braking room to either stroke limit included
-            const double room_up = std::sqrt(2.0 * a_max(i) * std::max(s_max(i) - ps[i], 0.0));
-            const double room_down = std::sqrt(2.0 * a_max(i) * std::max(ps[i] - s_min(i), 0.0));
+            const double room_up = std::sqrt(2.0 * lim.braking() * std::max(s_max(i) - ps[i], 0.0));
+            const double room_down = std::sqrt(2.0 * lim.braking() * std::max(ps[i] - s_min(i), 0.0));
             const bool inside = ps[i] >= s_min(i) && ps[i] <= s_max(i) && std::abs(pv[i]) <= v_max(i) &&
-                                std::abs(pa[i]) <= a_max(i) && pv[i] <= room_up && -pv[i] <= room_down;
+                                std::abs(pa[i]) <= lim.accel_at(pv[i]) && pv[i] <= room_up && -pv[i] <= room_down;
             TrackState st = inside ? TrackState{ps[i], pv[i], pa[i], true}
                                    : TrackState{std::clamp(ps[i], s_min(i), s_max(i)), 0.0, 0.0, false};
             os[i] = st.s, ov[i] = st.v, oa[i] = st.a;
@@ -538,7 +540,7 @@ PYBIND11_MODULE(_core, mod) {
                                  (std::abs(pv[i]) > v_max(i) || pv[i] > room_up || -pv[i] > room_down
                                       ? kGovernedVelocity
                                       : 0) |
-                                 (std::abs(pa[i]) > a_max(i) ? kGovernedAcceleration : 0);
+                                 (std::abs(pa[i]) > lim.accel_at(pv[i]) ? kGovernedAcceleration : 0);
             for (py::ssize_t k = 1; k < n; ++k) {
               const py::ssize_t j = 2 * k + i;
               oc[j] = track_reference(st, ps[j], pv[j], pa[j], lim, dt);
@@ -550,6 +552,8 @@ PYBIND11_MODULE(_core, mod) {
       },
       py::arg("s_d"), py::arg("v_d"), py::arg("a_d"), py::arg("s_min"), py::arg("s_max"), py::arg("v_max"),
       py::arg("a_max"), py::arg("dt_s"),
+      py::arg("a_rest") = Vector2::Constant(std::numeric_limits<double>::infinity()),
+      py::arg("a_drop") = Vector2::Zero(),
       "Pass-through reference governor (cpp/controller/governor.hpp) over N samples of both axes.");
 
   py::class_<Simulator>(mod, "SimulatorCore", "Plant, controller, supervisor and sensors, validated together.")

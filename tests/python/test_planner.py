@@ -148,6 +148,12 @@ def test_limits_are_respected_and_every_limiting_event_is_counted(ride):
     assert np.all(ref.s >= lo - 1e-12) and np.all(ref.s <= hi + 1e-12)
     assert np.all(np.abs(ref.s_dot) <= vmax * (1 + 1e-9))
     assert np.all(np.abs(ref.s_ddot) <= amax * (1 + 1e-9))
+    # ... and within the hydraulics' envelope at the velocity the step started from, a ≤ a_rest − a_drop·v²
+    v_prev = np.vstack([ref.s_dot[:1], ref.s_dot[:-1]])
+    envelope = (
+        np.array(lim["a_rest_mps2"]) - np.array(lim["a_drop_mps2_per_mps2"]) * np.minimum(np.abs(v_prev), vmax) ** 2
+    )
+    assert np.all(np.abs(ref.s_ddot) <= np.minimum(amax, envelope) * (1 + 1e-9) + 1e-12)
     # the roll beyond the box is clamped and counted, sample by sample
     roll_max = loadersim.Mechanism.default().workspace[0]
     asked = plan(ride, None).roll  # the paper layer is not limited
@@ -293,3 +299,33 @@ def test_a_rough_fast_drive_is_limited_by_the_planner_and_never_trips_the_superv
     sup = res.events
     assert sum(sup["clamp_velocity"]) == sum(sup["clamp_acceleration"]) == sum(sup["clamp_position"]) == 0
     assert np.max(np.abs(res.s - ref.s)) < 2e-3  # m: it follows what it was given
+
+
+def test_the_acceleration_envelope_is_the_capability_formula_at_every_speed(mech):
+    # force_accel_envelope's closed form, a(v) = a_rest − a_drop·v², against sizing.capability evaluated directly:
+    # at every speed, the force of accelerating at a(v) on the worst row of the mass matrix plus the static force
+    # equals force_fraction of the smaller of pushing while extending and pulling while retracting at v.
+    from loadersim.planner import force_accel_envelope
+    from loadersim.sizing import capability
+
+    cfg = loadersim.Config.default()
+    f = 0.75
+    a_rest, a_drop = force_accel_envelope(cfg, mech, f)
+    roll_max, pitch_max = mech.workspace
+    r, p = np.meshgrid(np.linspace(-roll_max, roll_max, 5), np.linspace(-pitch_max, pitch_max, 5))
+    s = mech.inverse(r.ravel(), p.ravel())
+    m_row = np.max(np.abs(mech.mass_matrix(s)).sum(axis=2), axis=0)
+    f_static = np.max(np.abs(mech.inverse_dynamics(s, 0 * s, 0 * s)), axis=0)
+    for v in (0.0, 0.2, 0.5, 0.72):
+        cap = np.array(
+            [
+                min(
+                    capability(cfg, i, np.ones(1), np.array([v]))[0],
+                    capability(cfg, i, -np.ones(1), np.array([-v]))[0],
+                )
+                for i in range(2)
+            ]
+        )
+        np.testing.assert_allclose((a_rest - a_drop * v**2) * m_row + f_static, f * cap, rtol=1e-9)
+    # it matters: at 0.72 m/s the bound is about a third of its value at rest
+    assert np.all(a_drop > 0) and np.all(a_rest > 2 * (a_rest - a_drop * 0.72**2))

@@ -105,14 +105,16 @@ def _gradient(x: np.ndarray, dt: float) -> np.ndarray:
     return np.gradient(x, dt, axis=0, edge_order=2)
 
 
-def force_limited_accel(cfg: Config, mech: Mechanism, v_max_mps, force_fraction: float, grid: int = 5) -> np.ndarray:
-    """The acceleration (2,) m/s² each actuator can give the platform anywhere in the workspace box while moving at
-    v_max_mps, with `force_fraction` of its force capability: (f·F_cap − max|F_static|) / max(|M_ii| + |M_ij|).
+def force_accel_envelope(cfg: Config, mech: Mechanism, force_fraction: float, grid: int = 5):
+    """The acceleration each actuator can give the platform anywhere in the workspace box at velocity v, with
+    `force_fraction` of its force capability: a(v) = a_rest − a_drop·v², m/s². Returns (a_rest (2,), a_drop (2,)).
 
-    F_cap is the smaller of pushing while extending and pulling while retracting at v_max (sizing.capability: the
-    supply pressure less the valve drops its flow needs); F_static holds the pose; M is the actuator-space mass
-    matrix, its row sum covering the other actuator accelerating as hard. Worst case over a grid × grid of poses."""
-    from .sizing import capability
+    The capability at speed (sizing.capability, both lands of the valve fully open) is F_0 − C·v² for pushing
+    while extending and for pulling while retracting alike, with C = (A1³ + A2³)/Kv² and F_0 the smaller of
+    A1·p_s − A2·p_t and A2·p_s − A1·p_t; the static force that holds the pose, max|F_static|, is taken off, and
+    what is left divided by max(|M_ii| + |M_ij|), the row sum of the actuator-space mass matrix covering the other
+    actuator accelerating as hard. Worst case over a grid × grid of poses."""
+    from .sizing import _areas, _valve_gain
 
     roll_max, pitch_max = mech.workspace
     r, p = np.meshgrid(np.linspace(-roll_max, roll_max, grid), np.linspace(-pitch_max, pitch_max, grid))
@@ -120,16 +122,23 @@ def force_limited_accel(cfg: Config, mech: Mechanism, v_max_mps, force_fraction:
     zero = np.zeros_like(s)
     f_static = np.max(np.abs(mech.inverse_dynamics(s, zero, zero)), axis=0)
     M = np.abs(mech.mass_matrix(s))
-    out = np.empty(2)
+    ps, pt = cfg.hydraulics.supply.supply_pressure_pa, cfg.hydraulics.supply.tank_pressure_pa
+    a_rest, a_drop = np.empty(2), np.empty(2)
     for i in range(2):
-        v = float(v_max_mps[i])
-        f_cap = min(
-            float(capability(cfg, i, np.array([1.0]), np.array([v]))[0]),
-            float(capability(cfg, i, np.array([-1.0]), np.array([-v]))[0]),
-        )
-        budget = force_fraction * f_cap - f_static[i]
-        out[i] = max(budget, 0.0) / float(np.max(M[:, i, 0] + M[:, i, 1]))
-    return out
+        a1, a2 = _areas(cfg, i)
+        f0 = min(a1 * ps - a2 * pt, a2 * ps - a1 * pt)
+        c = (a1**3 + a2**3) / _valve_gain(cfg, i) ** 2
+        m_row = float(np.max(M[:, i, 0] + M[:, i, 1]))
+        a_rest[i] = (force_fraction * f0 - f_static[i]) / m_row
+        a_drop[i] = force_fraction * c / m_row
+    return a_rest, a_drop
+
+
+def force_limited_accel(cfg: Config, mech: Mechanism, v_mps, force_fraction: float, grid: int = 5) -> np.ndarray:
+    """The envelope of `force_accel_envelope` at velocity v_mps (2,): a(v) = a_rest − a_drop·v², m/s²."""
+    a_rest, a_drop = force_accel_envelope(cfg, mech, force_fraction, grid)
+    v = np.asarray(v_mps, dtype=float)
+    return a_rest - a_drop * v**2
 
 
 def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> dict:
@@ -139,7 +148,8 @@ def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> di
     ws = mech.workspace_lengths()
     v_max = settings.velocity_fraction * np.asarray(sup.velocity_limit_mps)
     a_sup = settings.accel_fraction * np.asarray(sup.accel_limit_mps2)
-    a_force = force_limited_accel(cfg, mech, v_max, settings.force_fraction)
+    a_rest, a_drop = force_accel_envelope(cfg, mech, settings.force_fraction)
+    a_force = a_rest - a_drop * v_max**2  # the envelope's lowest value, at the velocity limit
     if np.any(a_force <= 0):
         raise ValueError(
             f"plan.force_fraction = {settings.force_fraction}: no force is left to accelerate the platform "
@@ -149,9 +159,10 @@ def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> di
         "s_min_m": np.maximum(ws[:, 0], np.asarray(sup.soft_min_m)),
         "s_max_m": np.minimum(ws[:, 1], np.asarray(sup.soft_max_m)),
         "v_max_mps": v_max,
-        "a_max_mps2": np.minimum(a_sup, a_force),
-        "a_supervisor_share_mps2": a_sup,  # the two bounds the acceleration limit is the smaller of
-        "a_force_mps2": a_force,
+        "a_max_mps2": a_sup,  # |a| ≤ min(a_max, a_rest − a_drop·v²): the supervisor's share and the hydraulics'
+        "a_rest_mps2": a_rest,
+        "a_drop_mps2_per_mps2": a_drop,
+        "a_force_at_v_max_mps2": a_force,
     }
 
 
@@ -179,8 +190,17 @@ def _reference(
     a_d = _gradient(v_d, dt)
     lim = _governor_limits(cfg, mech, settings)
     s, v, a, acted = _core.govern_reference(
-        s_d, v_d, a_d, lim["s_min_m"], lim["s_max_m"], lim["v_max_mps"], lim["a_max_mps2"], dt
-    )  # a_max_mps2: the smaller of the supervisor share and the force-derived bound
+        s_d,
+        v_d,
+        a_d,
+        lim["s_min_m"],
+        lim["s_max_m"],
+        lim["v_max_mps"],
+        lim["a_max_mps2"],
+        dt,
+        lim["a_rest_mps2"],
+        lim["a_drop_mps2_per_mps2"],
+    )
     for bit, name in ((1, "position"), (2, "velocity"), (4, "acceleration"), (8, "jump")):
         events[f"{name}_samples"] = [int(np.count_nonzero(acted[:, i] & bit)) for i in range(2)]
     # every sample the governor set rather than passed through: at a limit, or catching up after one

@@ -5,6 +5,7 @@
 // reference (python/harness/loadersim/planner.py), so the two count limiting events alike.
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace loadersim {
 
@@ -22,7 +23,20 @@ enum GovernorActed : int {
 struct GovernorLimits {
   double s_min_m = 0, s_max_m = 0;  // stroke window
   double v_max_mps = 0;             // |v| bound
-  double a_max_mps2 = 0;            // |a| bound (also the braking rate before a stroke limit)
+  double a_max_mps2 = 0;            // |a| bound
+  // Optional velocity envelope of the acceleration, what a valve-driven cylinder can give at speed: |a| ≤
+  // a_rest_mps2 − a_drop_mps2_per_mps2·v² as well (the force lost to the valve drops grows with the flow squared).
+  // The defaults leave it out. Braking before a stroke limit uses the envelope's lowest value, at v_max.
+  double a_rest_mps2 = std::numeric_limits<double>::infinity();
+  double a_drop_mps2_per_mps2 = 0;
+
+  /// The acceleration bound at velocity v (taken at v_max beyond it), m/s².
+  double accel_at(double v) const noexcept {
+    const double w = std::min(std::abs(v), v_max_mps);
+    return std::min(a_max_mps2, a_rest_mps2 - a_drop_mps2_per_mps2 * w * w);
+  }
+  /// The braking rate used for the room before a stroke limit: the bound at v_max, m/s².
+  double braking() const noexcept { return accel_at(v_max_mps); }
 };
 
 /// Second-order governor for one axis, one sample of dt. (s, v) is the last applied sample; (s_d, v_d, a_d) the
@@ -37,7 +51,8 @@ inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, d
                   const GovernorLimits& lim, double dt, double a_prev = 0.0, double j_max = 0.0,
                   double bandwidth_hz = 25.0) noexcept {
   int acted = 0;
-  const double vmax = lim.v_max_mps, amax = lim.a_max_mps2, smin = lim.s_min_m, smax = lim.s_max_m;
+  const double vmax = lim.v_max_mps, smin = lim.s_min_m, smax = lim.s_max_m;
+  const double amax = lim.accel_at(v), abrake = lim.braking();
   if (s_d > smax) s_d = smax, v_d = std::min(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
   if (s_d < smin) s_d = smin, v_d = std::max(v_d, 0.0), a_d = 0, acted |= kGovernedPosition;
   const double w = 2.0 * 3.141592653589793 * bandwidth_hz;  // the governor's own tracking bandwidth
@@ -52,8 +67,8 @@ inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, d
   // position so that braking starts in time. The acceleration that reaches the envelope is bounded by amax
   // too: when braking is needed it is −amax, never a jump.
   const double s_next = s + v * dt;
-  const double up = std::min(vmax, std::sqrt(2.0 * amax * std::max(smax - s_next, 0.0)));
-  const double down = std::max(-vmax, -std::sqrt(2.0 * amax * std::max(s_next - smin, 0.0)));
+  const double up = std::min(vmax, std::sqrt(2.0 * abrake * std::max(smax - s_next, 0.0)));
+  const double down = std::max(-vmax, -std::sqrt(2.0 * abrake * std::max(s_next - smin, 0.0)));
   if (v + a * dt > up) a = std::max((up - v) / dt, -amax), acted |= kGovernedVelocity;
   if (v + a * dt < down) a = std::min((down - v) / dt, amax), acted |= kGovernedVelocity;
   const double vn = v + a * dt;
@@ -77,9 +92,9 @@ struct TrackState {
 /// acted otherwise.
 inline int track_reference(TrackState& st, double s_d, double v_d, double a_d, const GovernorLimits& lim,
                            double dt) noexcept {
-  const double amax = lim.a_max_mps2;
-  const double room_up = std::sqrt(2.0 * amax * std::max(lim.s_max_m - s_d, 0.0));
-  const double room_down = std::sqrt(2.0 * amax * std::max(s_d - lim.s_min_m, 0.0));
+  const double amax = lim.accel_at(v_d), abrake = lim.braking();
+  const double room_up = std::sqrt(2.0 * abrake * std::max(lim.s_max_m - s_d, 0.0));
+  const double room_down = std::sqrt(2.0 * abrake * std::max(s_d - lim.s_min_m, 0.0));
   // ...and only if its position follows from the last applied one (a step that the caller's ṡ, s̈ do not
   // explain is not passed on)
   const double predicted = st.s + st.v * dt;
