@@ -73,6 +73,27 @@ TEST(Governor, HoldsTheLimitsOfATooFastReferenceAndSaysWhichActed) {
   EXPECT_EQ(governing, 7999);  // never inside: governed on every sample
 }
 
+TEST(Governor, KeepsTheAccelerationInsideItsVelocityEnvelope) {
+  // |a| ≤ min(a_max, a_rest − a_drop·v²) at the velocity each step starts from; the envelope binds at speed.
+  GovernorLimits lim{0.40, 0.60, 0.6, 40.0};
+  lim.a_rest_mps2 = 18.0;
+  lim.a_drop_mps2_per_mps2 = 25.0;  // 9 m/s² left at 0.6 m/s
+  const Sine ref{0.5, 0.08, 3.0};   // asks 1.5 m/s and 28 m/s²
+  TrackState st{ref.s(0), 0.0, 0.0, false};
+  double peak_fast = 0.0;
+  for (int k = 1; k < 8000; ++k) {
+    const double t = k * kDt, v0 = st.v;
+    track_reference(st, ref.s(t), ref.v(t), ref.a(t), lim, kDt);
+    ASSERT_LE(std::abs(st.a), lim.accel_at(v0) + 1e-9) << k;
+    if (std::abs(v0) > 0.5) peak_fast = std::max(peak_fast, std::abs(st.a));
+  }
+  EXPECT_NEAR(lim.accel_at(0.0), 18.0, 1e-12);
+  EXPECT_NEAR(lim.accel_at(0.6), 9.0, 1e-12);
+  EXPECT_NEAR(lim.accel_at(2.0), 9.0, 1e-12);  // beyond v_max it stays at its v_max value
+  EXPECT_GT(peak_fast, 0.0);
+  EXPECT_LE(peak_fast, lim.accel_at(0.5) + 1e-9);
+}
+
 TEST(Governor, BrakesBeforeAStrokeLimitWithinTheAccelerationLimit) {
   // Moving at the velocity limit towards the upper limit: it must come to rest at the limit by braking at no
   // more than a_max — the room √(2·a_max·d) is what it needs to start braking in time. The stroke clamp in
