@@ -15,8 +15,7 @@ import numpy as np
 from loadersim.ride import PAPER_RIDE, synthetic
 from loadersim.ride.synthetic import DEFAULT_SEED, RideModel, RideModelParams
 
-PAPER = PAPER_RIDE  # paper §4
-KEYS = list(PAPER)
+KEYS = list(PAPER_RIDE)
 # Terrains that also reach the paper's two angle ranges (ensemble medians), from the steepest spectrum to plain w = 2.
 VARIANTS = {
     "default: w 3, 1.5 m/s, F 14.9e-3, ρ_long 0.96": {},
@@ -49,7 +48,7 @@ def main() -> None:
     print(f"default drive: {ride.source}\n")
     print(f"{'figure':<24}{'model':>9}{'paper':>9}{'model/paper':>13}")
     for k in KEYS:
-        print(f"{k:<24}{s[k]:>9.3f}{PAPER[k]:>9.3f}{s[k] / PAPER[k]:>13.3f}")
+        print(f"{k:<24}{s[k]:>9.3f}{PAPER_RIDE[k]:>9.3f}{s[k] / PAPER_RIDE[k]:>13.3f}")
     print(f"{'tyre lift-off, % time':<24}{100 * max(ride.meta['tyre_lift_off_fraction'].values()):>9.3f}")
     print(f"{'rear axle roll range':<24}{ride.meta['rear_axle_roll_range_deg']:>9.2f} deg")
 
@@ -59,7 +58,7 @@ def main() -> None:
         print(
             f"{k:<24}{np.median(e[:, j]):>9.3f}   [{np.percentile(e[:, j], 10):.3f}, {np.percentile(e[:, j], 90):.3f}]"
         )
-    ok = np.all(np.abs(e[:, 2:4] / [PAPER["roll_range_deg"], PAPER["pitch_range_deg"]] - 1) <= 0.1, axis=1)
+    ok = np.all(np.abs(e[:, 2:4] / [PAPER_RIDE["roll_range_deg"], PAPER_RIDE["pitch_range_deg"]] - 1) <= 0.1, axis=1)
     print(f"seeds with both ranges within ±10 %: {ok.mean():.0%}; default seed {DEFAULT_SEED}")
 
     print("\nterrains that reach the ranges (24 seeds each, medians):")

@@ -526,21 +526,11 @@ PYBIND11_MODULE(_core, mod) {
           py::gil_scoped_release release;
           for (int i = 0; i < 2; ++i) {
             const GovernorLimits lim{s_min(i), s_max(i), v_max(i), a_max(i), a_rest(i), a_drop(i)};
-            // the same test as track_reference's, the braking room to either stroke limit included
-            const double room_up = std::sqrt(2.0 * lim.braking() * std::max(s_max(i) - ps[i], 0.0));
-            const double room_down = std::sqrt(2.0 * lim.braking() * std::max(ps[i] - s_min(i), 0.0));
-            const bool inside = ps[i] >= s_min(i) && ps[i] <= s_max(i) && std::abs(pv[i]) <= v_max(i) &&
-                                std::abs(pa[i]) <= lim.accel_at(pv[i]) && pv[i] <= room_up && -pv[i] <= room_down;
-            TrackState st = inside ? TrackState{ps[i], pv[i], pa[i], true}
-                                   : TrackState{std::clamp(ps[i], s_min(i), s_max(i)), 0.0, 0.0, false};
+            const int broken = limits_broken(ps[i], pv[i], pa[i], lim);  // track_reference's own test
+            TrackState st = broken == 0 ? TrackState{ps[i], pv[i], pa[i], true}
+                                        : TrackState{std::clamp(ps[i], s_min(i), s_max(i)), 0.0, 0.0, false};
             os[i] = st.s, ov[i] = st.v, oa[i] = st.a;
-            const bool out_s = ps[i] < s_min(i) || ps[i] > s_max(i);
-            oc[i] = inside ? 0
-                           : kGoverning | (out_s ? kGovernedPosition : 0) |
-                                 (std::abs(pv[i]) > v_max(i) || pv[i] > room_up || -pv[i] > room_down
-                                      ? kGovernedVelocity
-                                      : 0) |
-                                 (std::abs(pa[i]) > lim.accel_at(pv[i]) ? kGovernedAcceleration : 0);
+            oc[i] = broken == 0 ? 0 : kGoverning | broken;
             for (py::ssize_t k = 1; k < n; ++k) {
               const py::ssize_t j = 2 * k + i;
               oc[j] = track_reference(st, ps[j], pv[j], pa[j], lim, dt);

@@ -259,13 +259,14 @@ def test_the_force_limited_acceleration_leaves_the_share_of_capability_it_promis
     # At the acceleration the planner allows, at its velocity limit, at every pose of the box, both actuators
     # accelerating together: the force the motion needs (inverse dynamics) stays within force_fraction of what the
     # actuator can give at that velocity (sizing.capability), and the bound is tight at the worst pose.
-    from loadersim.planner import force_limited_accel
+    from loadersim.planner import force_accel_envelope
     from loadersim.sizing import capability
 
     cfg = loadersim.Config.default()
     v_max = np.array([0.72, 0.54])
     f = 0.75
-    a = force_limited_accel(cfg, mech, v_max, f, grid=5)
+    a_rest, a_drop = force_accel_envelope(cfg, mech, f, grid=5)
+    a = a_rest - a_drop * v_max**2  # the envelope at the velocity limits
     roll_max, pitch_max = mech.workspace
     r, p = np.meshgrid(np.linspace(-roll_max, roll_max, 5), np.linspace(-pitch_max, pitch_max, 5))
     s = mech.inverse(r.ravel(), p.ravel())

@@ -104,11 +104,11 @@ def _bandwidth(cfg: Config) -> dict:
     return out
 
 
-def _figures(cfg: Config, mech: Mechanism, p, res, mask) -> dict:
+def _figures(cfg: Config, mech: Mechanism, sim: Simulator, p, res, mask) -> dict:
     from .sizing import capability
 
     ref = p.reference
-    sup = Simulator(cfg)._core.supervisor_params
+    sup = sim._core.supervisor_params
     # Tracking is measured while the servo follows the plan (ENGAGED); if the supervisor parked, say when and why.
     engaged_state = STATES.index("ENGAGED")
     engaged = mask & (res.state == engaged_state)
@@ -228,7 +228,7 @@ def run_job(
     bar.finish("bandwidth")
     bar.close()
 
-    figures = _figures(cfg, mech, p, res, mask)
+    figures = _figures(cfg, mech, sim, p, res, mask)
     timings["total_s"] = time.perf_counter() - t_start
     meta = {
         "version": __version__,

@@ -34,7 +34,16 @@ from .mechanism import Mechanism
 from .ride import Ride
 from .settings import Config, PlanSettings
 
-__all__ = ["STUDY_GRID_HZ", "Plan", "Reference", "StudyResult", "plan", "study"]
+__all__ = [
+    "STUDY_GRID_HZ",
+    "Plan",
+    "Reference",
+    "StudyResult",
+    "force_accel_envelope",
+    "governor_limits",
+    "plan",
+    "study",
+]
 
 _FROM_CONFIG = object()
 STUDY_GRID_HZ = (1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 14, 16, 18, 20)  # the f_gr grid of Figs. 6–7, plus "no filter"
@@ -134,16 +143,13 @@ def force_accel_envelope(cfg: Config, mech: Mechanism, force_fraction: float, gr
     return a_rest, a_drop
 
 
-def force_limited_accel(cfg: Config, mech: Mechanism, v_mps, force_fraction: float, grid: int = 5) -> np.ndarray:
-    """The envelope of `force_accel_envelope` at velocity v_mps (2,): a(v) = a_rest − a_drop·v², m/s²."""
-    a_rest, a_drop = force_accel_envelope(cfg, mech, force_fraction, grid)
-    v = np.asarray(v_mps, dtype=float)
-    return a_rest - a_drop * v**2
-
-
-def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> dict:
+def governor_limits(cfg: Config, mech: Mechanism | None = None) -> dict:
+    """The planner's limits for `cfg` (docs/planning.md, step 9): stroke window, velocity, and the acceleration
+    bound with its velocity envelope, per actuator. `plan` computes them unless given (`study` does it once)."""
     from .simulator import Simulator
 
+    settings = cfg.plan
+    mech = Mechanism(cfg.mechanism, source=cfg.source) if mech is None else mech
     sup = Simulator(cfg)._core.supervisor_params
     ws = mech.workspace_lengths()
     v_max = settings.velocity_fraction * np.asarray(sup.velocity_limit_mps)
@@ -167,7 +173,7 @@ def _governor_limits(cfg: Config, mech: Mechanism, settings: PlanSettings) -> di
 
 
 def _reference(
-    mech: Mechanism, cfg: Config, settings: PlanSettings, roll: np.ndarray, pitch: np.ndarray, dt: float
+    mech: Mechanism, lim: dict, settings: PlanSettings, roll: np.ndarray, pitch: np.ndarray, dt: float
 ) -> Reference:
     from scipy import signal
 
@@ -188,7 +194,6 @@ def _reference(
     s_d = mech.inverse(r, p)
     v_d = _gradient(s_d, dt)
     a_d = _gradient(v_d, dt)
-    lim = _governor_limits(cfg, mech, settings)
     s, v, a, acted = _core.govern_reference(
         s_d,
         v_d,
@@ -227,11 +232,19 @@ def _reference(
     )
 
 
-def plan(ride: Ride, f_gr_hz=_FROM_CONFIG, cfg: Config | None = None, *, rate_hz: float | None = None) -> Plan:
+def plan(
+    ride: Ride,
+    f_gr_hz=_FROM_CONFIG,
+    cfg: Config | None = None,
+    *,
+    rate_hz: float | None = None,
+    limits: dict | None = None,
+) -> Plan:
     """Plan the platform motion for `ride` with low-pass limit `f_gr_hz` (None: no low-pass; default: the
     configuration's ``plan.f_gr_hz``, where 0 also means none). The plan rate is the controller's unless
-    `rate_hz` is given. Raises ValueError if the paper's layer leaves the mechanism's reachable set (the ride
-    tilts further than the platform can; its reference layer is limited, the paper's is not)."""
+    `rate_hz` is given; `limits` are governor_limits(cfg), computed when not given. Raises ValueError if the
+    paper's layer leaves the mechanism's reachable set (the ride tilts further than the platform can; its
+    reference layer is limited, the paper's is not)."""
     from scipy import signal
 
     cfg = Config.default() if cfg is None else cfg
@@ -277,7 +290,8 @@ def plan(ride: Ride, f_gr_hz=_FROM_CONFIG, cfg: Config | None = None, *, rate_hz
     omega_z = np.einsum("nj,nj->n", J[:, 2, :], s_dot)
     v_ok = np.einsum("nij,nj->ni", mech.point_jacobian(s, mech.com), s_dot)
     pose = mech.forward(s)
-    ref = _reference(mech, cfg, settings, pose.roll, pose.pitch, dt)
+    lim = governor_limits(cfg, mech) if limits is None else limits
+    ref = _reference(mech, lim, settings, pose.roll, pose.pitch, dt)
     ends = mech.end_stops
     roll_max, pitch_max = mech.workspace
     notes = {
@@ -373,9 +387,10 @@ def study(
     cfg = Config.default() if cfg is None else cfg
     grid: list[float | None] = [float(f) for f in f_grs] + [None]
     mech = Mechanism(cfg.mechanism, source=cfg.source)
+    limits = governor_limits(cfg, mech)  # the same for every cut-off
     raw = []
     for k, f in enumerate(grid):
-        p = plan(ride, f, cfg, rate_hz=rate_hz)
+        p = plan(ride, f, cfg, rate_hz=rate_hz, limits=limits)
         m = p.ride_mask
         ref = p.reference
         J = mech.angular_jacobian(ref.s[m], "platform")

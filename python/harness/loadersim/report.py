@@ -19,7 +19,7 @@ from .drawing import draw_poses
 from .mechanism import Mechanism
 from .ride import PAPER_RIDE
 
-__all__ = ["FIGURES", "PAPER", "REPORT_FILES", "summary_table", "write_report"]
+__all__ = ["FIGURES", "REPORT_FILES", "summary_table", "write_report"]
 
 FIGURES = (
     "ride.png",
@@ -35,8 +35,6 @@ FIGURES = (
     "mechanism.png",
 )
 REPORT_FILES = ("report.html", "summary.json", "study.csv", "cues.csv", "timeseries.csv", "timeseries.npz", *FIGURES)
-
-PAPER = PAPER_RIDE  # the paper's measured ride (§4), compared in the report
 
 
 def _plt():
@@ -486,7 +484,7 @@ def _html(job, out: Path, table: str) -> str:
     calib = "".join(
         f"<tr><td>{html.escape(k)}</td><td>{ride_sum[k]:.3f}</td><td>{v:g}</td>"
         f"<td>{100 * (ride_sum[k] / v - 1):+.1f} %</td></tr>"
-        for k, v in PAPER.items()
+        for k, v in PAPER_RIDE.items()
     )
     fl = job.fidelity.false_lateral
     h = job.power_unit
@@ -588,7 +586,7 @@ def write_report(job, out_dir) -> dict[str, Path]:
             "channels": job.fidelity.channels,
             "false_lateral": job.fidelity.false_lateral,
         },
-        "ride": {**job.ride.summary(), "paper": PAPER, "source": job.ride.source, "warnings": job.ride.warnings},
+        "ride": {**job.ride.summary(), "paper": PAPER_RIDE, "source": job.ride.source, "warnings": job.ride.warnings},
         "plan_settings": job.cfg.to_dict()["plan"],
     }
     (out / "summary.json").write_text(json.dumps(_jsonable(summary), indent=1))

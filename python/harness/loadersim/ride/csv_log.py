@@ -231,6 +231,12 @@ class _Log:
         self.repairs[rule] = self.repairs.get(rule, 0) + count
         self.notes.append(f"{rule}: {count} {text}")
 
+    def note_per_column(self, rule: str, counts: dict[str, int], what: str, first_line) -> None:
+        """One note for a rule that counted repairs per column: the total, the columns, the first line."""
+        if counts:
+            per = ", ".join(f"{c} {m}" for c, m in counts.items())
+            self.note(rule, sum(counts.values()), f"{what} ({per}; first at {self.name}:{first_line})")
+
     # -- the pipeline
     def read(self) -> Ride:
         header_line, header, records = self.read_lines()
@@ -545,15 +551,12 @@ class _Log:
             line, message = min(problems)
             raise self.fail(line, message)
         self.v = repaired
-        if self.spike_count:
-            total = sum(self.spike_count.values())
-            per = ", ".join(f"{c} {m}" for c, m in self.spike_count.items())
-            self.note(
-                "spikes_repaired",
-                total,
-                f"spike(s) replaced by linear interpolation from the neighbours ({per}; first at "
-                f"{self.name}:{first_line})",
-            )
+        self.note_per_column(
+            "spikes_repaired",
+            self.spike_count,
+            "spike(s) replaced by linear interpolation from the neighbours",
+            first_line,
+        )
 
     def interpolate_nonfinite(self) -> None:
         for c in range(len(self.cols)):
@@ -561,15 +564,12 @@ class _Log:
             bad = ~np.isfinite(x)
             if bad.any():
                 x[bad] = np.interp(self.t[bad], self.t[~bad], x[~bad])
-        if self.nonfinite_count:
-            total = sum(self.nonfinite_count.values())
-            per = ", ".join(f"{c} {m}" for c, m in self.nonfinite_count.items())
-            self.note(
-                "nonfinite_repaired",
-                total,
-                f"non-finite value(s) interpolated linearly in time ({per}; first at "
-                f"{self.name}:{self.nonfinite_first_line})",
-            )
+        self.note_per_column(
+            "nonfinite_repaired",
+            self.nonfinite_count,
+            "non-finite value(s) interpolated linearly in time",
+            self.nonfinite_first_line,
+        )
 
     def check_plausible_units(self) -> None:
         """Magnitudes that only a unit error explains: refused with the unit that fits."""

@@ -79,6 +79,19 @@ inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, d
   return acted;
 }
 
+/// The limits a sample (s_d, v_d, a_d) breaks, as GovernorActed bits: 0 when it lies inside every limit
+/// (stroke, velocity, acceleration at v_d, and the room to brake before either stroke limit).
+inline int limits_broken(double s_d, double v_d, double a_d, const GovernorLimits& lim) noexcept {
+  const double abrake = lim.braking();
+  const double room_up = std::sqrt(2.0 * abrake * std::max(lim.s_max_m - s_d, 0.0));
+  const double room_down = std::sqrt(2.0 * abrake * std::max(s_d - lim.s_min_m, 0.0));
+  int broken = 0;
+  if (s_d < lim.s_min_m || s_d > lim.s_max_m) broken |= kGovernedPosition;
+  if (std::abs(v_d) > lim.v_max_mps || v_d > room_up || -v_d > room_down) broken |= kGovernedVelocity;
+  if (std::abs(a_d) > lim.accel_at(v_d)) broken |= kGovernedAcceleration;
+  return broken;
+}
+
 /// State of `track_reference` for one axis: the applied reference and whether it is passing the input through.
 struct TrackState {
   double s = 0, v = 0, a = 0;  // applied reference: m, m/s, m/s²
@@ -92,15 +105,11 @@ struct TrackState {
 /// acted otherwise.
 inline int track_reference(TrackState& st, double s_d, double v_d, double a_d, const GovernorLimits& lim,
                            double dt) noexcept {
-  const double amax = lim.accel_at(v_d), abrake = lim.braking();
-  const double room_up = std::sqrt(2.0 * abrake * std::max(lim.s_max_m - s_d, 0.0));
-  const double room_down = std::sqrt(2.0 * abrake * std::max(s_d - lim.s_min_m, 0.0));
   // ...and only if its position follows from the last applied one (a step that the caller's ṡ, s̈ do not
   // explain is not passed on)
   const double predicted = st.s + st.v * dt;
-  const bool consistent = std::abs(s_d - predicted) <= 0.5 * amax * dt * dt + 1e-7;
-  const bool inside = s_d >= lim.s_min_m && s_d <= lim.s_max_m && std::abs(v_d) <= lim.v_max_mps &&
-                      std::abs(a_d) <= amax && v_d <= room_up && -v_d <= room_down && (consistent || !st.tracking);
+  const bool consistent = std::abs(s_d - predicted) <= 0.5 * lim.accel_at(v_d) * dt * dt + 1e-7;
+  const bool inside = limits_broken(s_d, v_d, a_d, lim) == 0 && (consistent || !st.tracking);
   if (inside && st.tracking) {
     st.s = s_d, st.v = v_d, st.a = a_d;
     return 0;
