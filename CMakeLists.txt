@@ -51,6 +51,7 @@ if(CMAKE_CXX_COMPILER_ID MATCHES "GNU|Clang")
 endif()
 
 add_subdirectory(cpp/kinematics)
+add_subdirectory(cpp/hydraulics)
 add_subdirectory(cpp/plant)
 add_subdirectory(cpp/controller)
 add_subdirectory(cpp/sim)
@@ -76,12 +77,12 @@ endif()
 if(NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS loadersim_kinematics loadersim_plant loadersim_controller loadersim_sim loadersim_warnings
+  install(TARGETS loadersim_kinematics loadersim_hydraulics loadersim_plant loadersim_controller loadersim_sim loadersim_warnings
           EXPORT loadersimTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY cpp/kinematics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/
+  install(DIRECTORY cpp/kinematics/include/ cpp/hydraulics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
   configure_package_config_file(cmake/loadersimConfig.cmake.in

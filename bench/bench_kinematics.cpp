@@ -6,6 +6,7 @@
 #include <array>
 #include <cmath>
 
+#include "loadersim/kinematics/dynamics_map.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
 
 namespace {
@@ -100,6 +101,24 @@ void BM_InverseDynamicsShared(benchmark::State& state) {
 }
 
 // The same results obtained by separate calls, nothing shared: forward + jacobians + inverse_dynamics.
+// The same forces from the tabulated dynamics (kinematics/dynamics_map.hpp): what the plant's integrator and the
+// controller's feed-forward read every sample.
+void BM_DynamicsMap(benchmark::State& state) {
+  const Mechanism m;
+  DynamicsMap map;
+  if (map.configure(m)) state.SkipWithError("map");
+  MechanismData scratch;
+  Vector2 F, bias;
+  Matrix2 M;
+  int k = 0;
+  for (auto _ : state) {
+    const Vector2 s(0.5 + 0.01 * std::sin(0.001 * k), 0.5 + 0.01 * std::cos(0.0013 * k));
+    ++k;
+    benchmark::DoNotOptimize(map_inverse_dynamics(m, map, scratch, s, Vector2(0.1, -0.05), Vector2(2.0, 1.0), F, M, bias));
+    benchmark::DoNotOptimize(F);
+  }
+}
+
 void BM_SeparateCalls(benchmark::State& state) {
   const Mechanism m;
   MechanismData d;
@@ -145,6 +164,7 @@ LOADERSIM_BENCH(BM_Jacobians);
 LOADERSIM_BENCH(BM_Motion);
 LOADERSIM_BENCH(BM_InverseDynamicsShared);
 LOADERSIM_BENCH(BM_SeparateCalls);
+LOADERSIM_BENCH(BM_DynamicsMap);
 LOADERSIM_BENCH(BM_ForwardDynamics);
 LOADERSIM_BENCH(BM_InverseVelocity);
 

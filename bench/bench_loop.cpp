@@ -1,7 +1,9 @@
 // Servo-loop timings (run: build/cpp/bench/bench_loop; see README "Benchmarks"):
 //   BM_ServoStep           one controller step, everything it does: supervisor checks and reference governor,
 //                          inverse-dynamics feed-forward, two PIDs, two force loops, flow feed-forward
-//   BM_PlantStep           one plant step at the simulator's default (2 RK4 sub-steps, mechanism per step)
+//   BM_PlantStep           one plant step, under a proportional position loop, at the simulator's default (third-order Runge–Kutta with the spool
+//                          exact, the mechanism from its dynamics map once per step); BM_PlantStepRk4 the same
+//                          with the reference RK4
 //   BM_SimulatorRealTimeFactor  a 10 s closed-loop run; counter real_time_factor = simulated s per wall s
 // `bench_loop --percentiles N` times N servo steps one by one (steady_clock) and prints median, p99, p99.9,
 // max in ns; `bench_loop --steps N` just runs N servo steps (for instruction counts under callgrind).
@@ -56,7 +58,7 @@ void BM_ServoStep(benchmark::State& state) {
   }
 }
 
-void BM_PlantStep(benchmark::State& state) {
+void plant_steps(benchmark::State& state, Integrator integrator) {
   const Plant plant;
   PlantState x;
   plant.rest_state(Vector2(0.5, 0.5), x);
@@ -65,11 +67,21 @@ void BM_PlantStep(benchmark::State& state) {
   const SimulationParams sp;
   int k = 0;
   for (auto _ : state) {
-    in.valve = Vector2(0.05 * std::sin(0.01 * k), 0.04 * std::cos(0.013 * k));
+    // a proportional position loop around a 2 Hz motion, so that the plant runs as in service (an open-loop
+    // valve command drifts into an end stop, whose cushion is a different, stiffer problem)
+    const double w_t = 2 * 3.141592653589793 * 2 * 5e-4 * k;
+    const Vector2 s_ref(0.5 + 0.02 * std::sin(w_t), 0.5 + 0.015 * std::cos(w_t));
+    in.valve = (40.0 * (s_ref - x.segment<2>(state::kS))).cwiseMax(-1.0).cwiseMin(1.0);
     ++k;
-    benchmark::DoNotOptimize(step(plant, data, x, in, 5e-4, sp.plant_substeps, sp.mechanism_update));
+    benchmark::DoNotOptimize(step(plant, data, x, in, 5e-4, sp.plant_substeps, sp.mechanism_update, integrator));
   }
+  // how often the third-order rule's step control took a step again, and where the run ended (m)
+  state.counters["retried_fraction"] = static_cast<double>(data.retried_steps) / std::max(k, 1);
+  state.counters["s1_m"] = x(state::kS);
+  state.counters["s4_m"] = x(state::kS + 1);
 }
+void BM_PlantStep(benchmark::State& state) { plant_steps(state, SimulationParams{}.integrator); }
+void BM_PlantStepRk4(benchmark::State& state) { plant_steps(state, Integrator::kRk4); }
 
 void BM_SimulatorRealTimeFactor(benchmark::State& state) {
   const Simulator sim;
@@ -91,6 +103,7 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
 
 BENCHMARK(BM_ServoStep)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlantStep)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlantStepRk4)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimulatorRealTimeFactor)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
 int percentiles(long n) {

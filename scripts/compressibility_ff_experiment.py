@@ -2,7 +2,8 @@
 
 The flow feed-forward has two parts (docs/controller.md): the flow that moves the piston, and the flow that
 compresses the oil to build the inverse-dynamics force. This script evaluates the linear loop with feed-forward
-(loadersim.harness.fastloop) over 9 poses × 3 payloads at the nominal bulk modulus, with the second part removed
+(loadersim.harness.fastloop) over 9 poses × 3 payloads (the machine described lighter and heavier: model and plant
+alike, `Config.with_payload`) at the nominal bulk modulus, with the second part removed
 and as shipped, and prints the 8 Hz gain range per actuator and the largest lag.
 Run: .venv/bin/python scripts/compressibility_ff_experiment.py (about 20 s).
 """
@@ -18,7 +19,7 @@ from loadersim.harness.fastloop import AxisGainVector
 
 def main() -> None:
     cfg = loadersim.Config.default()
-    points = tuning.build_points(cfg, (0.8, 1.0, 1.2), (1.0e9,))
+    points = [pm for pl in (0.8, 1.0, 1.2) for pm in tuning.build_points(cfg.with_payload(pl), [{}])]
     gains = [AxisGainVector.from_config(cfg, a) for a in range(2)]
     for label, strip in (("without the compressibility part", True), ("as shipped", False)):
         r = np.array(

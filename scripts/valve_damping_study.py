@@ -42,7 +42,8 @@ def main() -> None:
     for vbw, rate, dead in VARIANTS:
         c = variant(vbw, rate, dead)
         poses = [p for p in operating_poses(c) if p[0] == "middle" or p[0].startswith("corner")]
-        pts = build_points(c, (0.8, 1.2), (0.7e9, 1.4e9), poses)
+        plants = [{"payload": m, "bulk_modulus": b} for m in (0.8, 1.2) for b in (0.7, 1.4)]
+        pts = build_points(c, plants, poses)
         g0 = [AxisGainVector.from_config(c, a) for a in range(2)]
         best = (-np.inf, 0.0, 0.0)
         for kf in np.logspace(-6.5, -4.3, 14):

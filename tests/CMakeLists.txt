@@ -13,6 +13,10 @@ add_executable(loadersim_tests
   cpp/test_closed_loop.cpp
   cpp/test_supervisor.cpp
   cpp/test_governor.cpp
+  cpp/test_linearize.cpp
+  cpp/test_servo_model.cpp
+  cpp/test_dynamics_map.cpp
+  cpp/test_random.cpp
 )
 target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim::plant loadersim::controller loadersim::sim GTest::gtest GTest::gtest_main loadersim_warnings)
 gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)
@@ -30,3 +34,8 @@ add_test(NAME cmake_package_consumer
 add_executable(reference_dump cpp/reference_dump.cpp)
 target_link_libraries(reference_dump PRIVATE loadersim::kinematics loadersim_warnings)
 add_test(NAME reference_dump_runs COMMAND reference_dump)
+
+# The controller library builds and links without the plant: a program that links loadersim::controller alone.
+add_executable(controller_standalone cpp/controller_standalone.cpp)
+target_link_libraries(controller_standalone PRIVATE loadersim::controller loadersim_warnings)
+add_test(NAME controller_links_without_the_plant COMMAND controller_standalone)

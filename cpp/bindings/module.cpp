@@ -15,7 +15,9 @@
 #include <string>
 
 #include "loadersim/controller/governor.hpp"
+#include "loadersim/controller/linearize.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
+#include "loadersim/plant/linearize.hpp"
 #include "loadersim/sim/simulator.hpp"
 
 namespace py = pybind11;
@@ -406,6 +408,37 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("kt", &PidGains::kt)
       .def_readwrite("u_min", &PidGains::u_min)
       .def_readwrite("u_max", &PidGains::u_max);
+  py::class_<PidLinear>(mod, "PidLinear", "pid_linear(): the unsaturated PID as a discrete state space, state "
+                                         "[I, D[k-1], y[k-1]], inputs (r, y, ff), output v")
+      .def_readonly("A", &PidLinear::A)
+      .def_readonly("B", &PidLinear::B)
+      .def_readonly("C", &PidLinear::C)
+      .def_readonly("D", &PidLinear::D);
+  mod.def(
+      "pid_linear",
+      [](const PidGains& g, double dt_s) {
+        if (!g.valid()) throw py::value_error("gains: not valid (finite, kp/ki/kd/kt >= 0, tau_s > 0, u_min < u_max)");
+        if (!(std::isfinite(dt_s) && dt_s > 0)) throw py::value_error("dt_s must be positive and finite");
+        return pid_linear(g, dt_s);
+      },
+      py::arg("gains"), py::arg("dt_s"));
+  py::class_<PlantTruth>(mod, "PlantTruth", "How the true plant differs from the rig described (plant/truth.hpp)")
+      .def(py::init<>())
+      .def_readwrite("payload", &PlantTruth::payload)
+      .def_readwrite("bulk_modulus", &PlantTruth::bulk_modulus)
+      .def_readwrite("valve_gain", &PlantTruth::valve_gain)
+      .def_readwrite("friction", &PlantTruth::friction)
+      .def_readwrite("supply_pressure", &PlantTruth::supply_pressure)
+      .def_readwrite("valve_bandwidth", &PlantTruth::valve_bandwidth)
+      .def("nominal", &PlantTruth::nominal);
+  mod.def(
+      "apply_truth",
+      [](const PlantTruth& t, MechanismParams m, HydraulicParams h) {
+        if (ConfigError e = apply_truth(t, m, h)) throw py::value_error(e.what());
+        return py::make_tuple(m, h);
+      },
+      py::arg("truth"), py::arg("mechanism"), py::arg("hydraulics"),
+      "The true plant's (MechanismParams, HydraulicParams): the nominal ones scaled by the truth's factors.");
   // The C++ pid_update run over sequences, for checking the python-control model against the real code.
   mod.def(
       "pid_response",
@@ -476,6 +509,16 @@ PYBIND11_MODULE(_core, mod) {
             if (v == "every_stage") p.mechanism_update = MechanismUpdate::kEveryStage;
             else if (v == "every_step") p.mechanism_update = MechanismUpdate::kEveryStep;
             else throw py::value_error("simulation.mechanism_update: must be 'every_step' or 'every_stage', got '" + v + "'");
+          })
+      .def_property(
+          "integrator",
+          [](const SimulationParams& p) {
+            return std::string(p.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool");
+          },
+          [](SimulationParams& p, const std::string& v) {
+            if (v == "rk4") p.integrator = Integrator::kRk4;
+            else if (v == "rk3_exact_spool") p.integrator = Integrator::kRk3ExactSpool;
+            else throw py::value_error("simulation.integrator: must be 'rk3_exact_spool' or 'rk4', got '" + v + "'");
           });
   py::class_<SupervisorParams>(mod, "SupervisorParams")
       .def(py::init<>())
@@ -546,19 +589,158 @@ PYBIND11_MODULE(_core, mod) {
       py::arg("a_drop") = Vector2::Zero(),
       "Pass-through reference governor (cpp/controller/governor.hpp) over N samples of both axes.");
 
-  py::class_<Simulator>(mod, "SimulatorCore", "Plant, controller, supervisor and sensors, validated together.")
-      .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp, const ControllerParams& cp,
-                       const SensorParams& sp, const SimulationParams& simp, const SupervisorParams& supp) {
-        Mechanism mech;
-        if (ConfigError e = mech.configure(mp)) throw py::value_error(e.what());
-        Plant plant;
-        if (ConfigError e = plant.configure(mech, hp)) throw py::value_error(e.what());
-        Controller ctl;
-        if (ConfigError e = ctl.configure(plant, cp)) throw py::value_error(e.what());
+  // ---- the true plant and the controller's model, side by side ---------------------------------------------
+  auto axis_index = [](int i) {
+    if (i != 0 && i != 1) throw py::value_error("axis must be 0 (actuator 1) or 1 (actuator 4), got " + std::to_string(i));
+    return i;
+  };
+  py::class_<Plant>(mod, "Plant", "The true plant (cpp/plant/plant.hpp) as the Simulator holds it.")
+      .def_property_readonly("hydraulics", [](const Plant& p) { return p.params(); })
+      .def_property_readonly("mechanism_params", [](const Plant& p) { return p.mechanism().params(); })
+      .def_property_readonly("area_cap_m2", [](const Plant& p) { return p.area_cap_m2(); })
+      .def_property_readonly("area_rod_m2", [](const Plant& p) { return p.area_rod_m2(); })
+      .def_property_readonly("stroke_m", [](const Plant& p) { return p.stroke_m(); })
+      .def_property_readonly("retracted_length_m", [](const Plant& p) { return p.retracted_length_m(); })
+      .def_property_readonly("valve_gain", [](const Plant& p) { return p.valve_gain(); },
+                             "Kv per metering land (2), m³/(s·√Pa)")
+      .def("volumes", [=](const Plant& p, int i, double s) { return p.volumes(axis_index(i), s); },
+           py::arg("axis"), py::arg("s_m"), "(cap, rod) chamber volumes of actuator `axis` at length s, m³")
+      .def(
+          "rest_state",
+          [](const Plant& p, const Vector2& s) {
+            PlantState x;
+            const Status st = p.rest_state(s, x);
+            if (st != Status::kOk) throw py::value_error(std::string("s: the pose cannot be held at rest: ") + to_string(st));
+            return x;
+          },
+          py::arg("s_m"), "The state (12) at rest at lengths s: s, ṡ, pressures (4), spool positions, spool rates")
+      .def(
+          "derivatives",
+          [](const Plant& p, const PlantState& x, const Vector2& valve, bool supply_on) {
+            PlantData data;
+            PlantInputs in;
+            in.valve = valve;
+            in.supply_on = supply_on;
+            PlantState xd;
+            const Status st = derivatives(p, data, x, in, xd);
+            if (st != Status::kOk) throw py::value_error(std::string("derivatives: ") + to_string(st));
+            return xd;
+          },
+          py::arg("x"), py::arg("valve"), py::arg("supply_on") = true, "ẋ (12) of the continuous model")
+      .def(
+          "linearize",
+          [](const Plant& p, const PlantState& x, const Vector2& valve, bool supply_on, const std::string& friction,
+             bool spool_at_null) {
+            LinearizeOptions o;
+            o.spool_at_null = spool_at_null;
+            if (friction == "full") o.friction = FrictionModel::kFull;
+            else if (friction != "viscous") throw py::value_error("friction must be 'viscous' or 'full', got '" + friction + "'");
+            PlantInputs in;
+            in.valve = valve;
+            in.supply_on = supply_on;
+            PlantLinearization l;
+            const Status st = linearize(p, x, in, o, l);
+            if (st != Status::kOk) throw py::value_error(std::string("linearize: ") + to_string(st));
+            return py::make_tuple(l.A, l.B, l.C, l.D);
+          },
+          py::arg("x"), py::arg("valve"), py::arg("supply_on") = true, py::arg("friction") = "viscous",
+          py::arg("spool_at_null") = true,
+          "(A (12x12), B (12x2), C (4x12), D (4x2)) about state x: outputs s1, s4, F_m1, F_m4 (plant/linearize.hpp)");
+
+  py::class_<ServoAxisModel>(mod, "ServoAxisModel", "What the controller knows of one actuator (servo_model.hpp)")
+      .def_readonly("area_cap_m2", &ServoAxisModel::area_cap_m2)
+      .def_readonly("area_rod_m2", &ServoAxisModel::area_rod_m2)
+      .def_readonly("dead_volume_cap_m3", &ServoAxisModel::dead_volume_cap_m3)
+      .def_readonly("dead_volume_rod_m3", &ServoAxisModel::dead_volume_rod_m3)
+      .def_readonly("retracted_length_m", &ServoAxisModel::retracted_length_m)
+      .def_readonly("stroke_m", &ServoAxisModel::stroke_m)
+      .def_readonly("valve_gain", &ServoAxisModel::valve_gain)
+      .def_readonly("valve_lap", &ServoAxisModel::valve_lap)
+      .def_readonly("valve_bandwidth_hz", &ServoAxisModel::valve_bandwidth_hz)
+      .def_readonly("valve_damping", &ServoAxisModel::valve_damping)
+      .def_readonly("coulomb_n", &ServoAxisModel::coulomb_n)
+      .def_readonly("static_n", &ServoAxisModel::static_n)
+      .def_readonly("viscous_nspm", &ServoAxisModel::viscous_nspm)
+      .def_readonly("cushion_length_m", &ServoAxisModel::cushion_length_m)
+      .def_readonly("stall_push_n", &ServoAxisModel::stall_push_n)
+      .def_readonly("stall_pull_n", &ServoAxisModel::stall_pull_n);
+  py::class_<ServoModel>(mod, "ServoModel", "What the controller knows of the rig (cpp/controller/servo_model.hpp).")
+      .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp) {
+             Mechanism mech;
+             if (ConfigError e = mech.configure(mp)) throw py::value_error(e.what());
+             ServoModel m;
+             if (ConfigError e = m.configure(mech, hp)) throw py::value_error(e.what());
+             return m;
+           }),
+           py::arg("mechanism"), py::arg("hydraulics"))
+      .def("axis", [=](const ServoModel& m, int i) { return m.axis(axis_index(i)); }, py::arg("axis"))
+      .def_property_readonly("mechanism_params", [](const ServoModel& m) { return m.mechanism().params(); })
+      .def_property_readonly("supply_pressure_pa", &ServoModel::supply_pressure_pa)
+      .def_property_readonly("tank_pressure_pa", &ServoModel::tank_pressure_pa)
+      .def_property_readonly("bulk_modulus_pa", &ServoModel::bulk_modulus_pa)
+      .def("volumes", [=](const ServoModel& m, int i, double s) { return m.volumes(axis_index(i), s); },
+           py::arg("axis"), py::arg("s_m"), "(cap, rod) chamber volumes at length s, m³")
+      .def("natural_frequency_rad",
+           [=](const ServoModel& m, int i, double s, double mass) { return m.natural_frequency_rad(axis_index(i), s, mass); },
+           py::arg("axis"), py::arg("s_m"), py::arg("mass_kg"), "ωh² = βe/m·(A1²/V1 + A2²/V2), rad/s")
+      .def(
+          "force_capability_n",
+          [=](const ServoModel& m, int i, const Array& force_sign, const Array& v) {
+            axis_index(i);
+            if (force_sign.ndim() != 1 || v.ndim() != 1 || force_sign.shape(0) != v.shape(0))
+              throw py::value_error("force_sign and v must be 1-D arrays of the same length");
+            const py::ssize_t n = v.shape(0);
+            Array out(n);
+            const double *f = force_sign.data(), *vp = v.data();
+            double* o = out.mutable_data();
+            for (py::ssize_t k = 0; k < n; ++k) o[k] = m.force_capability_n(i, f[k], vp[k]);
+            return out;
+          },
+          py::arg("axis"), py::arg("force_sign"), py::arg("v_mps"),
+          "Force the actuator can give in the direction of force_sign at velocity v, valve fully open, N");
+
+  py::class_<ControllerLinearization>(mod, "ControllerLinearization", "The controller's linear form at rest "
+                                                                      "(cpp/controller/linearize.hpp)")
+      .def_readonly("dt_s", &ControllerLinearization::dt_s)
+      .def_property_readonly("pid", [](const ControllerLinearization& l) { return py::make_tuple(l.pid[0], l.pid[1]); })
+      .def_readonly("force_gain_per_n", &ControllerLinearization::force_gain_per_n)
+      .def_readonly("id_position", &ControllerLinearization::id_position)
+      .def_readonly("id_velocity", &ControllerLinearization::id_velocity)
+      .def_readonly("id_acceleration", &ControllerLinearization::id_acceleration)
+      .def_readonly("flow_velocity", &ControllerLinearization::flow_velocity)
+      .def_readonly("flow_force_rate", &ControllerLinearization::flow_force_rate);
+  py::class_<Controller>(mod, "Controller", "The cascade on its ServoModel (cpp/controller/controller.hpp).")
+      .def_property_readonly("model", &Controller::model, py::return_value_policy::reference_internal)
+      .def_property_readonly("dt_s", &Controller::dt_s)
+      .def(
+          "linearize",
+          [](const Controller& c, const Vector2& s, const Eigen::Vector4d& p) {
+            ControllerLinearization l;
+            const Status st = linearize(c, s, p, l);
+            if (st != Status::kOk) throw py::value_error(std::string("linearize: ") + to_string(st));
+            return l;
+          },
+          py::arg("s_m"), py::arg("p_meas_pa"), "The linear form at rest at lengths s with measured pressures p (4)");
+
+  py::class_<Simulator>(mod, "SimulatorCore", "The true plant and the supervised controller on its own model, "
+                                              "validated together.")
+      .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp, const PlantTruth& truth,
+                       const ControllerParams& cp, const SensorParams& sp, const SimulationParams& simp,
+                       const SupervisorParams& supp) {
+        SystemParams p;
+        p.mechanism = mp;
+        p.hydraulics = hp;
+        p.truth = truth;
+        p.controller = cp;
+        p.sensors = sp;
+        p.simulation = simp;
+        p.supervisor = supp;
         Simulator sim;
-        if (ConfigError e = sim.configure(ctl, sp, simp, supp)) throw py::value_error(e.what());
+        if (ConfigError e = sim.configure(p)) throw py::value_error(e.what());
         return sim;
       }))
+      .def_property_readonly("plant", &Simulator::plant, py::return_value_policy::reference_internal)
+      .def_property_readonly("controller", &Simulator::controller, py::return_value_policy::reference_internal)
       .def_property_readonly("dt_s", [](const Simulator& s) { return s.controller().dt_s(); })
       .def_property_readonly("park_lengths", [](const Simulator& s) { return s.supervisor().park_lengths(); })
       .def_property_readonly("supervisor_params", [](const Simulator& s) { return s.supervisor().params(); },
@@ -577,7 +759,7 @@ PYBIND11_MODULE(_core, mod) {
                throw py::value_error("start must be 'engaged' or 'parked', got '" + start + "'");
              }
              Array s({n, py::ssize_t(2)}), sdot({n, py::ssize_t(2)}), sm({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}),
-                 fd({n, py::ssize_t(2)}), valve({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n),
+                 fd({n, py::ssize_t(2)}), fff({n, py::ssize_t(2)}), valve({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n),
                  flow(n), roll(n), pitch(n), applied({n, py::ssize_t(2)});
              py::array_t<std::uint8_t> state(n);
              py::array_t<std::uint32_t> faults(n);
@@ -587,6 +769,7 @@ PYBIND11_MODULE(_core, mod) {
              log.s_measured = sm.mutable_data();
              log.force = force.mutable_data();
              log.force_demand = fd.mutable_data();
+             log.force_ff = fff.mutable_data();
              log.valve = valve.mutable_data();
              log.pressure = pressure.mutable_data();
              log.supply_power = power.mutable_data();
@@ -604,8 +787,8 @@ PYBIND11_MODULE(_core, mod) {
                st = simulate(sim, static_cast<int>(n), r, rd, rdd, log, &failed, sc, &summary);
                if (st != Status::kOk && failed >= 0) {  // rows from the failed sample on were not computed
                  const double nan = std::numeric_limits<double>::quiet_NaN();
-                 for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.valve,
-                                   log.s_ref_applied})
+                 for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.force_ff,
+                                   log.valve, log.s_ref_applied})
                    std::fill(p + 2 * failed, p + 2 * n, nan);
                  std::fill(log.pressure + 4 * failed, log.pressure + 4 * n, nan);
                  for (double* p : {log.supply_power, log.supply_flow, log.roll, log.pitch})
@@ -618,6 +801,7 @@ PYBIND11_MODULE(_core, mod) {
              out["s_measured"] = sm;
              out["force"] = force;
              out["force_demand"] = fd;
+             out["force_ff"] = fff;
              out["valve"] = valve;
              out["pressure"] = pressure;
              out["supply_power"] = power;
@@ -643,7 +827,7 @@ PYBIND11_MODULE(_core, mod) {
       .def("run_open_loop", [](const Simulator& sim, const Array& valve, const Vector2& s0) {
         const py::ssize_t n = count(valve);
         const double* u = valve.data();
-        const Plant& plant = sim.controller().plant();
+        const Plant& plant = sim.plant();
         PlantState x;
         if (plant.rest_state(s0, x) != Status::kOk) throw py::value_error("s0: the pose cannot be held at rest");
         Array s({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n);
@@ -656,7 +840,8 @@ PYBIND11_MODULE(_core, mod) {
           PlantInputs in;
           for (py::ssize_t k = 0; k < n; ++k) {
             in.valve = Vector2(u[2 * k], u[2 * k + 1]);
-            st = step(plant, data, x, in, sim.controller().dt_s(), sim.params().plant_substeps, sim.params().mechanism_update);
+            st = step(plant, data, x, in, sim.controller().dt_s(), sim.params().plant_substeps, sim.params().mechanism_update,
+                      sim.params().integrator);
             if (st != Status::kOk) {
               failed = k;
               break;

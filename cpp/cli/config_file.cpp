@@ -296,9 +296,18 @@ struct Reader {
            integer(s, "stuck_samples", P, p.stuck_samples);
   }
 
+  bool truth(const toml::table& t) {
+    const std::string P = "truth";
+    PlantTruth& p = cfg.truth;
+    return keys(t, P, {"payload", "bulk_modulus", "valve_gain", "friction", "supply_pressure", "valve_bandwidth"}) &&
+           num(t, "payload", P, p.payload) && num(t, "bulk_modulus", P, p.bulk_modulus) &&
+           num(t, "valve_gain", P, p.valve_gain) && num(t, "friction", P, p.friction) &&
+           num(t, "supply_pressure", P, p.supply_pressure) && num(t, "valve_bandwidth", P, p.valve_bandwidth);
+  }
+
   bool simulation(const toml::table& s) {
     const std::string P = "simulation";
-    if (!keys(s, P, {"plant_substeps", "seed", "mechanism_update"})) return false;
+    if (!keys(s, P, {"plant_substeps", "seed", "mechanism_update", "integrator"})) return false;
     int seed = static_cast<int>(cfg.simulation.seed);
     if (!integer(s, "plant_substeps", P, cfg.simulation.plant_substeps) || !integer(s, "seed", P, seed)) return false;
     cfg.simulation.seed = static_cast<std::uint64_t>(seed);
@@ -308,6 +317,13 @@ struct Reader {
       if (v == "every_step") cfg.simulation.mechanism_update = MechanismUpdate::kEveryStep;
       else if (v == "every_stage") cfg.simulation.mechanism_update = MechanismUpdate::kEveryStage;
       else return fail(*n, P + ".mechanism_update", "must be 'every_step' or 'every_stage'");
+    }
+    if (const toml::node* n = s.get("integrator")) {
+      note(*n, P + ".integrator");
+      const std::string v = n->value<std::string>().value_or("");
+      if (v == "rk3_exact_spool") cfg.simulation.integrator = Integrator::kRk3ExactSpool;
+      else if (v == "rk4") cfg.simulation.integrator = Integrator::kRk4;
+      else return fail(*n, P + ".integrator", "must be 'rk3_exact_spool' or 'rk4'");
     }
     return true;
   }
@@ -363,8 +379,9 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
     else if (key == "sensors") ok = r.sensors(*t);
     else if (key == "supervisor") ok = r.supervisor(*t);
     else if (key == "simulation") ok = r.simulation(*t);
+    else if (key == "truth") ok = r.truth(*t);
     else if (key == "plan") ok = true;  // the motion planner's section, read by the Python harness (planner.py)
-    else ok = r.fail(v, key, "unknown section (known: controller, hydraulics, mechanism, plan, sensors, simulation, supervisor)");
+    else ok = r.fail(v, key, "unknown section (known: controller, hydraulics, mechanism, plan, sensors, simulation, supervisor, truth)");
     if (!ok) {
       error = r.error;
       return false;
@@ -396,18 +413,23 @@ bool read_gains(const std::string& path, FileConfig& cfg, std::string& error) {
   return ok;
 }
 
+SystemParams system_params(const FileConfig& cfg) {
+  SystemParams p;
+  p.mechanism = cfg.mechanism;
+  p.hydraulics = cfg.hydraulics;
+  p.truth = cfg.truth;
+  p.controller = cfg.controller;
+  p.sensors = cfg.sensors;
+  p.supervisor = cfg.supervisor;
+  p.simulation = cfg.simulation;
+  return p;
+}
+
 bool build_simulator(const FileConfig& cfg, Simulator& sim, std::string& error) {
-  auto report = [&](const ConfigError& e) {
+  if (ConfigError e = sim.configure(system_params(cfg))) {
     error = cfg.locate(e.field) + ": " + e.field + ": " + e.message;
     return false;
-  };
-  Mechanism mech;
-  if (ConfigError e = mech.configure(cfg.mechanism)) return report(e);
-  Plant plant;
-  if (ConfigError e = plant.configure(mech, cfg.hydraulics)) return report(e);
-  Controller ctl;
-  if (ConfigError e = ctl.configure(plant, cfg.controller)) return report(e);
-  if (ConfigError e = sim.configure(ctl, cfg.sensors, cfg.simulation, cfg.supervisor)) return report(e);
+  }
   return true;
 }
 

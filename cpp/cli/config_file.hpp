@@ -12,6 +12,7 @@ namespace loadersim::cli {
 struct FileConfig {
   MechanismParams mechanism = MechanismParams::defaults();
   HydraulicParams hydraulics;
+  PlantTruth truth;             // [truth]: how the simulated plant differs from the rig described above
   SensorParams sensors;
   ControllerParams controller = ControllerParams::defaults();
   SupervisorParams supervisor;
@@ -31,7 +32,11 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error);
 /// read_config filled. Fields it sets are located in the gain file for later error messages.
 bool read_gains(const std::string& path, FileConfig& cfg, std::string& error);
 
-/// Builds the simulator from the file's parameters (semantic checks in the C++ configure() calls). On error
+/// The file's parameters as one SystemParams (what Simulator::configure takes).
+SystemParams system_params(const FileConfig& cfg);
+
+/// Builds the simulator from the file's parameters (semantic checks in the C++ configure() calls): the
+/// controller's model from [mechanism] and [hydraulics], the plant from those scaled by [truth]. On error
 /// returns false with `error` naming file:line:column and the field.
 bool build_simulator(const FileConfig& cfg, Simulator& sim, std::string& error);
 

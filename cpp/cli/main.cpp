@@ -105,9 +105,14 @@ void print_config(const cli::FileConfig& c) {
       << ", \"force_gain_per_n\": " << a.force_gain_per_n << ", \"flow_ff_gain\": " << a.flow_ff_gain
       << ", \"id_ff_gain\": " << a.id_ff_gain << "}";
   }
+  const PlantTruth& tr = c.truth;
+  o << "}, \"truth\": {\"payload\": " << tr.payload << ", \"bulk_modulus\": " << tr.bulk_modulus
+    << ", \"valve_gain\": " << tr.valve_gain << ", \"friction\": " << tr.friction << ", \"supply_pressure\": "
+    << tr.supply_pressure << ", \"valve_bandwidth\": " << tr.valve_bandwidth;
   const SimulationParams& sim = c.simulation;
   o << "}, \"simulation\": {\"plant_substeps\": " << sim.plant_substeps << ", \"seed\": " << sim.seed
     << ", \"mechanism_update\": \"" << (sim.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step")
+    << "\", \"integrator\": \"" << (sim.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool")
     << "\"}}";
   std::cout << o.str() << "\n";
 }
@@ -245,7 +250,7 @@ int main(int argc, char** argv) {
   if (print) return print_config(cfg), 0;
   Simulator sim;
   if (!cli::build_simulator(cfg, sim, err)) return std::cerr << err << "\n", 2;
-  const Mechanism& mech = sim.controller().plant().mechanism();
+  const Mechanism& mech = sim.controller().model().mechanism();
   Reference ref;
   if (!read_reference(reference, mech, ref, err)) return std::cerr << err << "\n", 2;
 

@@ -1,6 +1,7 @@
 add_library(loadersim_kinematics STATIC
   src/mechanism.cpp
   src/params.cpp
+  src/dynamics_map.cpp
 )
 add_library(loadersim::kinematics ALIAS loadersim_kinematics)
 set_target_properties(loadersim_kinematics PROPERTIES EXPORT_NAME kinematics)

@@ -60,16 +60,18 @@ Reference sine(int n, double dt, double f_hz, double a1, double a4) {
 }
 
 Simulator make_sim(bool feedforward, int substeps = SimulationParams{}.plant_substeps,
-                   MechanismUpdate update = SimulationParams{}.mechanism_update) {
+                   MechanismUpdate update = SimulationParams{}.mechanism_update,
+                   Integrator integrator = SimulationParams{}.integrator) {
   ControllerParams cp = ControllerParams::defaults();
   cp.feedforward = feedforward;
   Controller c;
-  EXPECT_TRUE(c.configure(Plant(), cp).ok());
+  EXPECT_TRUE(c.configure(ServoModel(), cp).ok());
   Simulator sim;
   SimulationParams sp;
   sp.plant_substeps = substeps;
   sp.mechanism_update = update;
-  EXPECT_TRUE(sim.configure(c, SensorParams{}, sp).ok());
+  sp.integrator = integrator;
+  EXPECT_TRUE(sim.configure(Plant(), c, SensorParams{}, sp).ok());
   return sim;
 }
 
@@ -133,12 +135,14 @@ TEST(ClosedLoop, FollowsA2HzSineAndTheFeedForwardsReduceTheError) {
 }
 
 TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoupledRun) {
-  // The default scheme (few RK4 sub-steps, mass matrix and bias held per sample at the predicted mid-point)
-  // against the reference: 10× the sub-steps with the mechanism evaluated at every RK4 stage.
+  // The default scheme (exact spool, third-order Runge–Kutta for the rest, mass matrix and bias held per sample at the
+  // predicted mid-point) against the reference: RK4 at 10× the sub-steps with the mechanism evaluated at every
+  // stage.
   const int n = 2000;
   const SimulationParams defaults;
   const Simulator sim = make_sim(true);
-  const Simulator reference = make_sim(true, 10 * defaults.plant_substeps, MechanismUpdate::kEveryStage);
+  const Simulator reference =
+      make_sim(true, 10 * defaults.plant_substeps, MechanismUpdate::kEveryStage, Integrator::kRk4);
   // 2 Hz, ±40 / ±25 mm: fast, but inside the soft limits, so that the supervisor's governor passes it through
   const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.04, 0.025);
   std::vector<double> a(2 * n), b(2 * n);
@@ -159,6 +163,33 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoup
   for (int k = 0; k < 2 * n; ++k) worst = std::max(worst, std::abs(a[k] - c[k]));
   std::printf("default scheme vs 10x finer fully coupled run (2 Hz, 40/25 mm): max |ds| = %.3g m\n", worst);
   EXPECT_LT(worst, 1e-6);  // 1 µm on a 40 mm motion
+}
+
+// The default integrator against the one it replaced (RK4, the mechanism held per step), on steps, a fast large
+// sine and a small 8 Hz sine: |Δs| ≤ 1 µm and |Δp| ≤ 0.5 bar over the whole run.
+TEST(ClosedLoop, Rk3WithExactSpoolAgreesWithRk4) {
+  const Simulator fast = make_sim(true);
+  const Simulator rk4 = make_sim(true, SimulationParams{}.plant_substeps, MechanismUpdate::kEveryStep, Integrator::kRk4);
+  const double dt = fast.controller().dt_s();
+  const int n = 4000;
+  const Reference cases[] = {steps(n, dt), sine(n, dt, 2.0, 0.020, 0.015), sine(n, dt, 8.0, 0.0015, 0.0015)};
+  const char* names[] = {"steps", "2 Hz 20/15 mm", "8 Hz 1.5 mm"};
+  for (int c = 0; c < 3; ++c) {
+    const Reference& r = cases[c];
+    std::vector<double> sa(2 * n), sb(2 * n), pa(4 * n), pb(4 * n);
+    SimulationLog la, lb;
+    la.s = sa.data(), la.pressure = pa.data(), lb.s = sb.data(), lb.pressure = pb.data();
+    ASSERT_EQ(simulate(fast, n, r.s.data(), r.sd.data(), r.sdd.data(), la, nullptr), Status::kOk);
+    ASSERT_EQ(simulate(rk4, n, r.s.data(), r.sd.data(), r.sdd.data(), lb, nullptr), Status::kOk);
+    double ds = 0, dp = 0, motion = 0;
+    for (int k = 0; k < 2 * n; ++k) ds = std::max(ds, std::abs(sa[k] - sb[k]));
+    for (int k = 0; k < 4 * n; ++k) dp = std::max(dp, std::abs(pa[k] - pb[k]));
+    for (int k = 0; k < 2 * n; ++k) motion = std::max(motion, std::abs(sb[k] - sb[k % 2]));
+    std::printf("%s: max |ds| = %.3g m of %.3g m, max |dp| = %.3g bar\n", names[c], ds, motion, dp / 1e5);
+    EXPECT_LT(ds, 1e-6) << names[c];
+    EXPECT_LT(dp, 0.5e5) << names[c];
+    EXPECT_GT(motion, 1e-3) << names[c];  // the runs move (steps of 4–5 mm, sines of 1.5–20 mm)
+  }
 }
 
 TEST(Controller, RetuneWhileRunningIsBumpless) {
@@ -201,13 +232,13 @@ TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
   ControllerParams p = ControllerParams::defaults();
   p.rate_hz = 500;
   Controller d;
-  EXPECT_EQ(d.configure(Plant(), p).field, "controller.rate_hz");
+  EXPECT_EQ(d.configure(ServoModel(), p).field, "controller.rate_hz");
   p = ControllerParams::defaults();
   p.axis[1].position.tau_s = 0;
-  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator4.tau_s");
+  EXPECT_EQ(d.configure(ServoModel(), p).field, "controller.actuator4.tau_s");
   p = ControllerParams::defaults();
   p.axis[0].position.ki = -1.0;
-  EXPECT_EQ(d.configure(Plant(), p).field, "controller.actuator1.ki");
+  EXPECT_EQ(d.configure(ServoModel(), p).field, "controller.actuator1.ki");
 }
 
 }  // namespace

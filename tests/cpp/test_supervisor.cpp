@@ -47,7 +47,7 @@ Ref sine_ref(int n, double dt, double a1, double a4, double f_hz) {
 
 Simulator make(const SupervisorParams& sp = SupervisorParams{}, const SensorParams& sensors = SensorParams{}) {
   Simulator sim;
-  const ConfigError e = sim.configure(Controller(), sensors, SimulationParams{}, sp);
+  const ConfigError e = sim.configure(Plant(), Controller(), sensors, SimulationParams{}, sp);
   EXPECT_TRUE(e.ok()) << e.what();
   return sim;
 }
@@ -73,7 +73,7 @@ Trace run(const Simulator& sim, const Ref& r, const Scenario& sc) {
 
 // Largest |a(O_k)| over samples [from, to), from second differences of the forward problem on the true s.
 double max_com_accel(const Simulator& sim, const Trace& r, int from, int to) {
-  const Mechanism& m = sim.controller().plant().mechanism();
+  const Mechanism& m = sim.plant().mechanism();
   const double dt = sim.controller().dt_s();
   auto com = [&](int k) {
     MechanismData d;
@@ -348,8 +348,8 @@ TEST(Supervisor, AParkAtSpeedTowardsAnEndStopStopsShortOfIt) {
   EXPECT_EQ(out.at(sc.overrun_at), MotionState::kParking);
   double peak_ref = 0, peak_s = 0;
   for (int k = 0; k < n; ++k) peak_ref = std::max(peak_ref, out.s_ref[2 * k]), peak_s = std::max(peak_s, out.s[2 * k]);
-  const double end_stop = sim.controller().plant().mechanism().params().end_stop_max_m(0);
-  const double cushion = sim.controller().plant().params().cylinder[0].cushion_length_m;
+  const double end_stop = sim.plant().mechanism().params().end_stop_max_m(0);
+  const double cushion = sim.plant().params().cylinder[0].cushion_length_m;
   EXPECT_LE(peak_ref, end_stop - cushion - 0.005 + 1e-12);
   EXPECT_LT(peak_s, end_stop - cushion);  // clear of the end stop and its cushion
   std::printf("park at 0.5 m/s towards the end stop: peak s1 %.4f m (end stop %.3f m, cushion from %.3f m)\n", peak_s,

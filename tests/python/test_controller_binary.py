@@ -1,7 +1,6 @@
 """loadersim-controller: a good run, and each bad input ending with exit code 2 and one line naming file,
 line and column. The binary is built by scripts/test.sh (needs libtomlplusplus-dev) before pytest runs."""
 
-import os
 import subprocess
 from pathlib import Path
 
@@ -9,16 +8,6 @@ import numpy as np
 import pytest
 
 import loadersim
-
-BUILD = Path(os.environ.get("LOADERSIM_CPP_BUILD", Path(__file__).resolve().parents[2] / "build" / "cpp"))
-EXE = BUILD / "cpp" / "cli" / "loadersim-controller"
-
-
-@pytest.fixture(scope="module")
-def exe():
-    if not EXE.exists():
-        pytest.skip(f"{EXE} not built (scripts/test.sh builds it before running pytest)")
-    return EXE
 
 
 def write_reference(path: Path, header: str, rows) -> Path:
@@ -118,13 +107,14 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
     changed.write_text(
         "[mechanism.platform]\nmass_kg = 340.0\n[hydraulics.actuator4.valve]\nbandwidth_hz = 140.0\n"
         "[controller]\nfeedforward = false\n[controller.actuator1]\nkp = 1.5e6\n[simulation]\nseed = 7\n"
+        "[truth]\npayload = 1.1\nvalve_bandwidth = 0.8\n"
     )
     for path in (root / "configs" / "default.toml", changed):
         r = subprocess.run([str(exe), "--config", str(path), "--print-config"], capture_output=True, text=True)
         assert r.returncode == 0, r.stderr
         cpp = json.loads(r.stdout)
         py = loadersim.Config.from_toml(path).to_dict()
-        for section in ("hydraulics", "controller", "simulation"):
+        for section in ("hydraulics", "truth", "controller", "simulation"):
             assert cpp[section] == py[section], section  # 17 digits: doubles round-trip exactly
         m_cpp, m_py = cpp["mechanism"], py["mechanism"]
         for key in ("points", "platform", "actuators", "workspace"):

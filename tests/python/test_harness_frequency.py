@@ -64,10 +64,12 @@ def test_grid_measurement_and_report(tmp_path):
 
     cfg = loadersim.Config.default()
     assert len(operating_poses(cfg)) == 9
+    nominal = {"payload": 1.0, "bulk_modulus": 1.0, "valve_gain": 1.0}
     points = measure_grid(
-        cfg, freqs_hz=[1, 4, 8, 12, 16], payloads=(1.0,), feedforward=(False,), poses=operating_poses(cfg)[:2]
+        cfg, freqs_hz=[1, 4, 8, 12, 16], truths=[nominal], feedforward=(False,), poses=operating_poses(cfg)[:2]
     )
     assert len(points) == 4  # 2 poses × 2 axes
+    assert all(p.truth == {**cfg.truth_dict(), **nominal} for p in points)
     assert all(np.isfinite(p.gain_db_8hz) for p in points)
     assert all(p.linear_max_db_error_12hz is not None and p.linear_max_db_error_12hz < 1.0 for p in points)
     files = write_bandwidth_report(points, tmp_path)
@@ -80,3 +82,16 @@ def test_grid_measurement_and_report(tmp_path):
     f, g, _ = measure_frequency_response(cfg, 0, [1, 4, 8, 12, 16], 0.002, (0.0, 0.0), 1.0, False)
     middle = next(p for p in points if p.pose == "middle" and p.axis == 0)
     assert middle.bandwidth_hz == pytest.approx(first_crossing_hz(f, g), rel=1e-9)
+
+
+def test_the_short_sweep_measures_what_the_long_one_does():
+    # measure_frequency_response settles and fits for whole periods of at least 0.5 s and 1 s (2 periods each);
+    # the earlier 4 + 6 periods give the same response: a fit over whole periods of a steady response.
+    cfg = loadersim.Config.default().with_truth(payload=0.8, bulk_modulus=1.4, valve_gain=0.9)
+    f = [0.5, 3.0, 8.0, 12.0]
+    _, g1, p1 = measure_frequency_response(cfg, 1, f, 0.0015, feedforward=False)
+    _, g2, p2 = measure_frequency_response(
+        cfg, 1, f, 0.0015, feedforward=False, settle_periods=4, measure_periods=6, settle_s=0.0, measure_s=0.0
+    )
+    np.testing.assert_allclose(20 * np.log10(g1), 20 * np.log10(g2), atol=0.02)
+    np.testing.assert_allclose(p1, p2, atol=0.2)

@@ -139,3 +139,18 @@ def test_config_errors_name_file_line_and_field(tmp_path, text, where, fragment)
     with pytest.raises(ValueError, match=fragment) as info:
         loadersim.Simulator(loadersim.Config.from_toml(p))
     assert str(info.value).startswith(f"{p}{where}"), str(info.value)
+
+
+def test_default_integrator_agrees_with_rk4_on_the_default_drive():
+    # Issue 11's accuracy bound for the faster integrator (the third-order rule with the spools exact) against
+    # the RK4 it replaced, on the demo's 120 s drive planned at 8 Hz: |Δs| ≤ 1 µm, |Δp| ≤ 0.5 bar everywhere.
+    cfg = loadersim.Config.default()
+    assert cfg.simulation.integrator == "rk3_exact_spool"
+    rk4 = cfg.copy()
+    rk4.simulation.integrator = "rk4"
+    p = loadersim.plan(loadersim.ride.synthetic(), 8.0, cfg)
+    a, b = (loadersim.Simulator(c).run(p.t, p.reference.s, p.reference.s_dot, p.reference.s_ddot) for c in (cfg, rk4))
+    assert a.ok and b.ok
+    assert np.ptp(b.s, axis=0).min() > 0.01  # the drive moves both cylinders by centimetres
+    assert np.max(np.abs(a.s - b.s)) < 1e-6
+    assert np.max(np.abs(a.pressure - b.pressure)) < 0.5e5

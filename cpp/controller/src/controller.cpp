@@ -34,11 +34,11 @@ ControllerParams ControllerParams::defaults() {
 }
 
 Controller::Controller() {
-  const ConfigError e = configure(Plant(), ControllerParams::defaults());
+  const ConfigError e = configure(ServoModel(), ControllerParams::defaults());
   (void)e;
 }
 
-ConfigError Controller::configure(const Plant& plant, const ControllerParams& p) {
+ConfigError Controller::configure(const ServoModel& model, const ControllerParams& p) {
   auto err = [](std::string f, std::string m) { return ConfigError{std::move(f), std::move(m)}; };
   if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 1000.0))
     return err("controller.rate_hz", "must be at least 1000 Hz (fixed-step servo loop)");
@@ -47,7 +47,6 @@ ConfigError Controller::configure(const Plant& plant, const ControllerParams& p)
   if (!(std::isfinite(p.min_valve_drop_pa) && p.min_valve_drop_pa > 0))
     return err("controller.min_valve_drop_pa", "must be positive");
   std::array<PidGains, 2> g;
-  const SupplyParams& sp = plant.params().supply;
   for (int i = 0; i < 2; ++i) {
     const std::string f = std::string("controller.actuator") + (i == 0 ? "1" : "4") + ".";
     const AxisGains& a = p.axis[i];
@@ -61,11 +60,10 @@ ConfigError Controller::configure(const Plant& plant, const ControllerParams& p)
     if (!(std::isfinite(a.flow_ff_gain) && a.flow_ff_gain >= 0)) return err(f + "flow_ff_gain", "must be >= 0");
     if (!(std::isfinite(a.id_ff_gain) && a.id_ff_gain >= 0)) return err(f + "id_ff_gain", "must be >= 0");
     g[i] = a.position;
-    const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
-    g[i].u_max = p.force_limit_fraction * (A1 * sp.supply_pressure_pa - A2 * sp.tank_pressure_pa);
-    g[i].u_min = -p.force_limit_fraction * (A2 * sp.supply_pressure_pa - A1 * sp.tank_pressure_pa);
+    g[i].u_max = p.force_limit_fraction * model.axis(i).stall_push_n;
+    g[i].u_min = -p.force_limit_fraction * model.axis(i).stall_pull_n;
   }
-  plant_ = plant;
+  model_ = model;
   params_ = p;
   pid_gains_ = g;
   return {};
@@ -73,7 +71,7 @@ ConfigError Controller::configure(const Plant& plant, const ControllerParams& p)
 
 ConfigError Controller::retune(const ControllerParams& p, ControllerState& st) {
   Controller next;
-  if (ConfigError e = next.configure(plant_, p)) return e;
+  if (ConfigError e = next.configure(model_, p)) return e;
   if (p.rate_hz != params_.rate_hz) return {"controller.rate_hz", "cannot change while running"};
   for (int i = 0; i < 2; ++i)
     pid_retune(pid_gains_[i], next.pid_gains_[i], st.pid[i], st.last_error(i), dt_s());
@@ -88,22 +86,25 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
       !in.s_meas.allFinite() || !in.p_meas.allFinite())
     return Status::kNonFiniteInput;
   const ControllerParams& p = c.params();
-  const Plant& plant = c.plant();
+  const ServoModel& model = c.model();
   const double dt = c.dt_s();
   Vector2 f_ff = Vector2::Zero();
   if (p.feedforward && p.id_feedforward) {
-    const Status s = inverse_dynamics(plant.mechanism(), scratch, in.s_ref, in.s_ref_dot, in.s_ref_ddot);
+    Matrix2 M;
+    Vector2 bias;
+    const Status s = map_inverse_dynamics(model.mechanism(), model.dynamics_map(), scratch, in.s_ref, in.s_ref_dot,
+                                          in.s_ref_ddot, f_ff, M, bias);
     if (s != Status::kOk) return s;
-    f_ff = scratch.F;
   }
-  const SupplyParams& sp = plant.params().supply;
+  const double PS = model.supply_pressure_pa(), PT = model.tank_pressure_pa();
   for (int i = 0; i < 2; ++i) {
     const AxisGains& a = p.axis[i];
     const double ff = a.id_ff_gain * f_ff(i);
     const PidOutput o = pid_update(c.position_gains()[i], st.pid[i], in.s_ref(i), in.s_meas(i), dt, ff,
                                    st.valve_saturation[i]);
     st.last_error(i) = in.s_ref(i) - in.s_meas(i);
-    const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
+    const ServoAxisModel& ax = model.axis(i);
+    const double A1 = ax.area_cap_m2, A2 = ax.area_rod_m2;
     const double p1 = in.p_meas(2 * i), p2 = in.p_meas(2 * i + 1);
     const double f_meas = A1 * p1 - A2 * p2;
     double u_ff = 0.0;
@@ -116,16 +117,16 @@ Status step(const Controller& c, ControllerState& st, MechanismData& scratch, co
       // opening x changes the force at Ḟ = βe·Kv·x·(A1·√d1/V1 + A2·√d2/V2); that inverse, with Ḟ_ff from the
       // last two samples, is added.
       const double v = in.s_ref_dot(i);
-      const double d1 = v >= 0 ? sp.supply_pressure_pa - p1 : p1 - sp.tank_pressure_pa;
-      const double d2 = v >= 0 ? p2 - sp.tank_pressure_pa : sp.supply_pressure_pa - p2;
+      const double d1 = v >= 0 ? PS - p1 : p1 - PT;
+      const double d2 = v >= 0 ? p2 - PT : PS - p2;
       const double r1 = std::sqrt(std::max(d1, p.min_valve_drop_pa)), r2 = std::sqrt(std::max(d2, p.min_valve_drop_pa));
-      const double kv = plant.valve_gain()(i);
+      const double kv = ax.valve_gain;
       double x = (A1 * A1 + A2 * A2) * v / (kv * (A1 * r1 + A2 * r2));
       if (st.f_ff_valid) {
-        const Eigen::Vector2d V = plant.volumes(i, in.s_meas(i));  // cap, rod
+        const Eigen::Vector2d V = model.volumes(i, in.s_meas(i));  // cap, rod
         const double V1 = V(0), V2 = V(1);
         const double f_dot = (ff - st.f_ff_prev(i)) / dt;
-        x += f_dot / (sp.bulk_modulus_pa * kv * (A1 * r1 / V1 + A2 * r2 / V2));
+        x += f_dot / (model.bulk_modulus_pa() * kv * (A1 * r1 / V1 + A2 * r2 / V2));
       }
       u_ff = a.flow_ff_gain * x;
     }

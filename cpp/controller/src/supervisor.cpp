@@ -24,7 +24,7 @@ Supervisor::Supervisor() { (void)configure(Controller(), SupervisorParams{}); }
 
 ConfigError Supervisor::configure(const Controller& controller, const SupervisorParams& in) {
   SupervisorParams p = in;
-  const Mechanism& m = controller.plant().mechanism();
+  const Mechanism& m = controller.model().mechanism();
   const Matrix2& ws = m.workspace_lengths();
   for (int i = 0; i < 2; ++i) {
     if (p.soft_min_m(i) == 0.0) p.soft_min_m(i) = ws(i, 0) - 0.002;
@@ -49,7 +49,7 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
   if (!positive(p.following_error_m)) return {"supervisor.following_error_m", "must be positive"};
   if (!(std::isfinite(p.pressure_limit_pa) && p.pressure_limit_pa > 0))
     return {"supervisor.pressure_limit_pa", "must be positive"};
-  if (!(p.pressure_max_pa > p.pressure_limit_pa && p.pressure_max_pa > controller.plant().params().supply.supply_pressure_pa))
+  if (!(p.pressure_max_pa > p.pressure_limit_pa && p.pressure_max_pa > controller.model().supply_pressure_pa()))
     return {"supervisor.pressure_max_pa", "must be above the working limit and the supply pressure"};
   if (!positive(p.displacement_rate_max_mps)) return {"supervisor.displacement_rate_max_mps", "must be positive"};
   if (p.stuck_samples < 2) return {"supervisor.stuck_samples", "must be at least 2"};
@@ -105,7 +105,7 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
                   ServoOutputs& out) noexcept {
   const SupervisorParams& p = sup.params();
   const Controller& ctl = sup.controller();
-  const Plant& plant = ctl.plant();
+  const ServoModel& model = ctl.model();
   const double dt = ctl.dt_s();
   SupervisorReport& rep = st.report;
   const ControllerInputs& ci = in.controller;
@@ -125,7 +125,7 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     st.last_good_ref = s_d;
   }
   if (meas_ok) {
-    const MechanismParams& mp = plant.mechanism().params();
+    const MechanismParams& mp = model.mechanism().params();
     for (int i = 0; i < 2; ++i) {
       const double s = ci.s_meas(i);
       if (s < mp.end_stop_min_m(i) - p.displacement_margin_m || s > mp.end_stop_max_m(i) + p.displacement_margin_m)
@@ -234,8 +234,8 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
       // The park brakes at its gentle rate unless the platform is moving towards an end stop too fast to stop
       // short of its cushion (less 5 mm) at that rate: then it brakes as hard as that needs, up to the
       // acceleration limit. (A fault reaction may cross a soft limit; it must not reach the end stop.)
-      const MechanismParams& mp = plant.mechanism().params();
-      const double guard = plant.params().cylinder[static_cast<std::size_t>(i)].cushion_length_m + 0.005;
+      const MechanismParams& mp = model.mechanism().params();
+      const double guard = model.axis(i).cushion_length_m + 0.005;
       const double lo = std::min(mp.end_stop_min_m(i) + guard, sup.park_lengths()(i));
       const double hi = std::max(mp.end_stop_max_m(i) - guard, sup.park_lengths()(i));
       const double room = v > 0 ? hi - s : s - lo;

@@ -2,26 +2,19 @@
 // equations and docs/hydraulics.md for the sizing.
 #include "loadersim/plant/plant.hpp"
 
+#include "laws.hpp"
+
 #include <Eigen/LU>
 #include <algorithm>
 #include <cmath>
-#include <sstream>
-#include <string>
+#include <utility>
 
 namespace loadersim {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
 
-// Signed square root of the orifice law, turned laminar below dp_lam: Δp/(Δp² + Δp_lam²)^¼.
-double sqrt_reg(double dp, double dp_lam) noexcept { return dp / std::sqrt(std::sqrt(dp * dp + dp_lam * dp_lam)); }
-
-std::string num(double v) {
-  std::ostringstream o;
-  o.precision(6);
-  o << v;
-  return o.str();
-}
+using laws::sqrt_reg;
 
 }  // namespace
 
@@ -31,56 +24,17 @@ Plant::Plant() {
 }
 
 ConfigError Plant::configure(const Mechanism& mechanism, const HydraulicParams& p) {
-  auto err = [](std::string f, std::string m) { return ConfigError{std::move(f), std::move(m)}; };
-  auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  const SupplyParams& sp = p.supply;
-  if (!positive(sp.supply_pressure_pa)) return err("hydraulics.supply.supply_pressure_pa", "must be positive");
-  if (!positive(sp.tank_pressure_pa) || !(sp.tank_pressure_pa < sp.supply_pressure_pa))
-    return err("hydraulics.supply.tank_pressure_pa", "must be positive and below the supply pressure");
-  if (!(std::isfinite(sp.relief_pressure_pa) && sp.relief_pressure_pa > sp.supply_pressure_pa))
-    return err("hydraulics.supply.relief_pressure_pa", "must be above the supply pressure");
-  if (!(std::isfinite(sp.relief_gain_m3ps_pa) && sp.relief_gain_m3ps_pa >= 0))
-    return err("hydraulics.supply.relief_gain_m3ps_pa", "must be >= 0");
-  if (!(std::isfinite(sp.vapour_pressure_pa) && sp.vapour_pressure_pa >= 0 &&
-        sp.vapour_pressure_pa < sp.tank_pressure_pa))
-    return err("hydraulics.supply.vapour_pressure_pa", "must be in [0, tank pressure)");
-  if (!positive(sp.bulk_modulus_pa)) return err("hydraulics.supply.bulk_modulus_pa", "must be positive");
+  if (ConfigError e = validate(p, mechanism.params())) return e;
+  DynamicsMap map;
+  if (ConfigError e = map.configure(mechanism)) return e;
   Vector2 a1, a2, stroke, s_ret, kv;
   for (int i = 0; i < 2; ++i) {
-    const std::string act = i == 0 ? "actuator1" : "actuator4";
-    const ValveParams& v = p.valve[i];
-    const CylinderParams& c = p.cylinder[i];
-    const std::string fv = "hydraulics." + act + ".valve.", fc = "hydraulics." + act + ".cylinder.";
-    if (!positive(v.rated_flow_m3ps)) return err(fv + "rated_flow_m3ps", "must be positive");
-    if (!positive(v.rated_drop_pa)) return err(fv + "rated_drop_pa", "must be positive");
-    if (!positive(v.bandwidth_hz)) return err(fv + "bandwidth_hz", "must be positive");
-    if (!positive(v.damping)) return err(fv + "damping", "must be positive");
-    if (!(std::isfinite(v.lap) && std::abs(v.lap) < 0.5)) return err(fv + "lap", "must be within ±0.5");
-    if (!(std::isfinite(v.null_leakage_m3ps_pa) && v.null_leakage_m3ps_pa >= 0))
-      return err(fv + "null_leakage_m3ps_pa", "must be >= 0");
-    if (!positive(v.laminar_drop_pa)) return err(fv + "laminar_drop_pa", "must be positive");
-    if (!positive(c.bore_m)) return err(fc + "bore_m", "must be positive");
-    if (!(std::isfinite(c.rod_m) && c.rod_m > 0 && c.rod_m < c.bore_m))
-      return err(fc + "rod_m", "must be positive and smaller than the bore (" + num(c.bore_m) + " m)");
-    if (!positive(c.dead_volume_cap_m3)) return err(fc + "dead_volume_cap_m3", "must be positive");
-    if (!positive(c.dead_volume_rod_m3)) return err(fc + "dead_volume_rod_m3", "must be positive");
-    const std::pair<const char*, double> nonneg[] = {
-        {"internal_leakage_m3ps_pa", c.internal_leakage_m3ps_pa}, {"viscous_nspm", c.viscous_nspm},
-        {"coulomb_n", c.coulomb_n}, {"static_n", c.static_n}, {"end_stop_damping_nspm", c.end_stop_damping_nspm},
-        {"cushion_length_m", c.cushion_length_m}, {"cushion_damping_nspm", c.cushion_damping_nspm}};
-    for (const auto& [name, value] : nonneg)
-      if (!(std::isfinite(value) && value >= 0)) return err(fc + name, "must be >= 0");
-    if (c.static_n < c.coulomb_n) return err(fc + "static_n", "must be >= coulomb_n (Stribeck peak)");
-    if (!positive(c.stribeck_velocity_mps)) return err(fc + "stribeck_velocity_mps", "must be positive");
-    if (!positive(c.friction_smoothing_mps)) return err(fc + "friction_smoothing_mps", "must be positive");
-    if (!positive(c.end_stop_stiffness_npm)) return err(fc + "end_stop_stiffness_npm", "must be positive");
-    a1(i) = 0.25 * kPi * c.bore_m * c.bore_m;
-    a2(i) = a1(i) - 0.25 * kPi * c.rod_m * c.rod_m;
+    const CylinderParams& c = p.cylinder[static_cast<std::size_t>(i)];
+    a1(i) = hydraulics::cap_area_m2(c);
+    a2(i) = hydraulics::rod_area_m2(c);
     s_ret(i) = mechanism.params().end_stop_min_m(i);
     stroke(i) = mechanism.params().end_stop_max_m(i) - s_ret(i);
-    if (!(c.cushion_length_m < 0.5 * stroke(i)))
-      return err(fc + "cushion_length_m", "must be shorter than half the stroke (" + num(stroke(i)) + " m)");
-    kv(i) = v.rated_flow_m3ps / std::sqrt(v.rated_drop_pa);
+    kv(i) = hydraulics::valve_gain(p.valve[static_cast<std::size_t>(i)]);
   }
   for (int i = 0; i < 2; ++i) {
     const double wv = 2.0 * kPi * p.valve[i].bandwidth_hz;
@@ -90,6 +44,7 @@ ConfigError Plant::configure(const Mechanism& mechanism, const HydraulicParams& 
     axis_[i].inv_friction_smoothing = 1.0 / p.cylinder[i].friction_smoothing_mps;
   }
   mechanism_ = mechanism;
+  map_ = std::move(map);
   params_ = p;
   a1_ = a1;
   a2_ = a2;
@@ -100,18 +55,13 @@ ConfigError Plant::configure(const Mechanism& mechanism, const HydraulicParams& 
 }
 
 Eigen::Vector2d Plant::volumes(int i, double s) const noexcept {
-  const CylinderParams& c = params_.cylinder[i];
-  const double x = s - s_retracted_(i);
-  const double v1 = c.dead_volume_cap_m3 + a1_(i) * x;
-  const double v2 = c.dead_volume_rod_m3 + a2_(i) * (stroke_(i) - x);
-  // Past an end stop the piston penetrates the stop spring by millimetres; keep the volume physical.
-  return {std::max(v1, 0.5 * c.dead_volume_cap_m3), std::max(v2, 0.5 * c.dead_volume_rod_m3)};
+  return hydraulics::chamber_volumes_m3(params_.cylinder[i].dead_volume_cap_m3, params_.cylinder[i].dead_volume_rod_m3,
+                                        a1_(i), a2_(i), stroke_(i), s - s_retracted_(i));
 }
 
 double Plant::natural_frequency_rad(int i, double s, double mass_kg) const noexcept {
   const Eigen::Vector2d V = volumes(i, s);
-  return std::sqrt(params_.supply.bulk_modulus_pa / mass_kg *
-                   (a1_(i) * a1_(i) / V.x() + a2_(i) * a2_(i) / V.y()));
+  return hydraulics::natural_frequency_rad(params_.supply.bulk_modulus_pa, a1_(i), a2_(i), V.x(), V.y(), mass_kg);
 }
 
 namespace {
@@ -179,7 +129,7 @@ Status Plant::rest_state(const Vector2& s, PlantState& x) const {
 namespace {
 // Everything but the mechanics: valve, chambers, forces on the rods (into F), power bookkeeping.
 // `bookkeeping`: also write the forces, flows and powers into `data` (only needed at the end of a step).
-void hydraulics(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in, PlantState& xd,
+void hydraulic_rates(const Plant& plant, PlantData& data, const PlantState& x, const PlantInputs& in, PlantState& xd,
                 Vector2& F, bool bookkeeping) noexcept {
   const HydraulicParams& P = plant.params();
   const double PT = P.supply.tank_pressure_pa;
@@ -216,9 +166,8 @@ void hydraulics(const Plant& plant, PlantData& data, const PlantState& x, const 
     const double q_il = C.internal_leakage_m3ps_pa * (p1 - p2);
     const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
     const double xp = s - plant.retracted_length_m()(i), L = plant.stroke_m()(i);
-    // chamber volumes as in Plant::volumes(), inlined
-    const double vol1 = std::max(C.dead_volume_cap_m3 + A1 * xp, 0.5 * C.dead_volume_cap_m3);
-    const double vol2 = std::max(C.dead_volume_rod_m3 + A2 * (L - xp), 0.5 * C.dead_volume_rod_m3);
+    const Eigen::Vector2d vol = hydraulics::chamber_volumes_m3(C.dead_volume_cap_m3, C.dead_volume_rod_m3, A1, A2, L, xp);
+    const double vol1 = vol.x(), vol2 = vol.y();
     double dp1 = beta / vol1 * (q1 - A1 * v - q_il - rv1);
     double dp2 = beta / vol2 * (q2 + A2 * v + q_il - rv2);
     if (p1 <= p_vap && dp1 < 0) dp1 = 0;  // cavitation: the chamber does not go below vapour pressure
@@ -228,17 +177,8 @@ void hydraulics(const Plant& plant, PlantData& data, const PlantState& x, const 
     if (bookkeeping) p_comp += (p1 * vol1 * dp1 + p2 * vol2 * dp2) / beta;
     // forces on the piston rod
     const double f_hyd = A1 * p1 - A2 * p2;
-    // exp(−36) and 1 − tanh(20) are below double precision: skip the calls where they cannot matter.
-    const double vs = v * k.inv_stribeck_velocity, ve = v * k.inv_friction_smoothing;
-    const double stribeck = std::abs(vs) < 6.0 ? (C.static_n - C.coulomb_n) * std::exp(-vs * vs) : 0.0;
-    const double sgn = std::abs(ve) < 20.0 ? std::tanh(ve) : (ve > 0 ? 1.0 : -1.0);
-    const double f_fric = (C.coulomb_n + stribeck) * sgn + C.viscous_nspm * v;
-    const double lc = C.cushion_length_m;
-    double f_stop = 0;
-    if (xp < 0) f_stop = std::max(0.0, -C.end_stop_stiffness_npm * xp - C.end_stop_damping_nspm * v);
-    if (xp > L) f_stop = std::min(0.0, -C.end_stop_stiffness_npm * (xp - L) - C.end_stop_damping_nspm * v);
-    if (lc > 0 && xp < lc && v < 0) f_stop += -C.cushion_damping_nspm * (1.0 - std::max(xp, 0.0) / lc) * v;
-    if (lc > 0 && xp > L - lc && v > 0) f_stop += -C.cushion_damping_nspm * (1.0 - std::max(L - xp, 0.0) / lc) * v;
+    const double f_fric = laws::friction_force(C, k.inv_stribeck_velocity, k.inv_friction_smoothing, v);
+    const double f_stop = laws::end_stop_force(C, xp, L, v);
     F(i) = f_hyd - f_fric + f_stop;
     if (!bookkeeping) continue;
     data.force_hydraulic(i) = f_hyd;
@@ -280,7 +220,7 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
                    PlantState& xd) noexcept {
   if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
   Vector2 F;
-  hydraulics(plant, data, x, in, xd, F, true);
+  hydraulic_rates(plant, data, x, in, xd, F, true);
   const Status st = forward_dynamics(plant.mechanism(), data.mech, x.segment<2>(state::kS),
                                      x.segment<2>(state::kSDot), F);
   data.status = st;
@@ -293,8 +233,10 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
 namespace {
 Status derivatives_frozen(const Plant& plant, PlantData& data, const FrozenMechanics& mech, const PlantState& x,
                           const PlantInputs& in, PlantState& xd, bool bookkeeping, Vector2& F) noexcept {
-  if (!x.allFinite()) return Status::kNonFiniteResult;
-  hydraulics(plant, data, x, in, xd, F, bookkeeping);
+  // A state that overflowed inside a step spreads to its end; it is refused there (bookkeeping, the step's last
+  // evaluation), not at every stage.
+  if (bookkeeping && !x.allFinite()) return Status::kNonFiniteResult;
+  hydraulic_rates(plant, data, x, in, xd, F, bookkeeping);
   xd.segment<2>(state::kS) = x.segment<2>(state::kSDot);
   xd.segment<2>(state::kSDot) = mech.M_inv * (F - mech.bias);
   return Status::kOk;
@@ -317,8 +259,7 @@ double pressure_stiffness(const Plant& plant, const PlantState& x, const PlantIn
     const double o = std::min(std::abs(x(state::kSpool + i)), 1.0);
     const double A1 = plant.area_cap_m2()(i), A2 = plant.area_rod_m2()(i);
     const double xp = x(state::kS + i) - plant.retracted_length_m()(i), L = plant.stroke_m()(i);
-    const double vol[2] = {std::max(C.dead_volume_cap_m3 + A1 * xp, 0.5 * C.dead_volume_cap_m3),
-                           std::max(C.dead_volume_rod_m3 + A2 * (L - xp), 0.5 * C.dead_volume_rod_m3)};
+    const Eigen::Vector2d vol = hydraulics::chamber_volumes_m3(C.dead_volume_cap_m3, C.dead_volume_rod_m3, A1, A2, L, xp);
     for (int c = 0; c < 2; ++c) {
       const double p = x(state::kP + 2 * i + c);
       // d/dΔp of Δp/(Δp² + Δp_lam²)^¼ is Δp_lam^−½ at 0 and ½·Δp^−½ far above Δp_lam; Δp^−½ bounds both.
@@ -332,49 +273,168 @@ double pressure_stiffness(const Plant& plant, const PlantState& x, const PlantIn
 }
 }  // namespace
 
+namespace {
+// exp(F·τ) of the spool, F = [[0, 1], [−ω², −2ζω]]: with σ = ζω and Δ = σ² − ω²,
+//   exp(F·τ) = e^{−στ}·[[c + σ·q, q], [−ω²·q, c − σ·q]],
+// c = cos(√−Δ·τ), q = sin(√−Δ·τ)/√−Δ (Δ < 0); cosh and sinh of √Δ·τ (Δ > 0); c = 1, q = τ (Δ = 0).
+Matrix2 spool_transition(double wv_sq, double two_zeta_wv, double tau) noexcept {
+  const double sigma = 0.5 * two_zeta_wv, disc = sigma * sigma - wv_sq;
+  double c = 1.0, q = tau;
+  if (disc < 0) {
+    const double w = std::sqrt(-disc);
+    c = std::cos(w * tau), q = std::sin(w * tau) / w;
+  } else if (disc > 0) {
+    const double w = std::sqrt(disc);
+    c = std::cosh(w * tau), q = std::sinh(w * tau) / w;
+  }
+  const double e = std::exp(-sigma * tau);
+  Matrix2 m;
+  m << e * (c + sigma * q), e * q, -e * wv_sq * q, e * (c - sigma * q);
+  return m;
+}
+
+// The spool of every axis moved exactly over τ by the transition Φ, its command u held: the state relaxes to
+// (u, 0) as y(τ) = (u, 0) + Φ·(y0 − (u, 0)).
+void move_spools(const Plant& plant, const Matrix2 (&phi)[2], const PlantInputs& in, const PlantState& from,
+                 PlantState& to) noexcept {
+  (void)plant;
+  for (int i = 0; i < 2; ++i) {
+    const double u = std::clamp(in.valve(i), -1.0, 1.0);
+    const Vector2 y(from(state::kSpool + i) - u, from(state::kSpoolRate + i));
+    const Vector2 n = phi[i] * y;
+    to(state::kSpool + i) = u + n.x();
+    to(state::kSpoolRate + i) = n.y();
+  }
+}
+}  // namespace
+
+namespace {
+// The last step ended by evaluating the hydraulics at exactly this state: everything but the spool's response
+// to the new command and the (newly frozen) mechanics carries over into the first slope of this one.
+bool first_slope_from_cache(const Plant& plant, const PlantData& data, const PlantState& x, const PlantInputs& in,
+                            const FrozenMechanics& frozen, PlantState& k1) noexcept {
+  if (!(data.cache.valid && data.cache.supply_on == in.supply_on && data.cache.x == x)) return false;
+  k1 = data.cache.x_dot;
+  for (int i = 0; i < 2; ++i) {
+    const Plant::AxisConstants& k = plant.axis_constants(i);
+    k1(state::kSpoolRate + i) = k.wv_sq * (std::clamp(in.valve(i), -1.0, 1.0) - x(state::kSpool + i)) -
+                                k.two_zeta_wv * x(state::kSpoolRate + i);
+  }
+  k1.segment<2>(state::kSDot) = frozen.M_inv * (data.cache.force - frozen.bias);
+  return true;
+}
+
+void finish_step(PlantData& data, const PlantState& x, const PlantState& x_dot, const Vector2& F, const PlantInputs& in,
+                 bool cacheable) noexcept {
+  data.s_ddot = x_dot.segment<2>(state::kSDot);
+  data.cache.valid = cacheable;
+  data.cache.x = x;
+  data.cache.x_dot = x_dot;
+  data.cache.force = F;
+  data.cache.supply_on = in.supply_on;
+}
+
+// Error tolerances of the third-order rule's step control, per state: the Bogacki–Shampine embedded estimate
+// of each sub-step's local error must stay within these (lengths, rates, pressures; the spools are exact).
+constexpr double kTolS = 1e-9, kTolV = 1e-6, kTolP = 5e2;  // m, m/s, Pa
+
+// Ralston's third-order rule, which is also Bogacki and Shampine's 3(2) pair: its last slope is the next
+// sub-step's first (the end-of-step evaluation the bookkeeping needs anyway), so the embedded second-order
+// estimate e = h·(−5/72·k1 + 1/12·k2 + 1/9·k3 − 1/8·k4) costs nothing. A step whose estimate breaks the
+// tolerances is taken again from its start with twice the sub-steps (up to kMaxSubsteps): rare in normal
+// running, it is what keeps a violently excited oil-spring mode (a valve slammed open) as accurate as RK4.
+template <class Slope>
+Status step_rk3(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int n_sub,
+                bool frozen_mechanics, const FrozenMechanics& frozen, Slope&& f, Vector2& F) noexcept {
+  bool cached_slope = frozen_mechanics;
+  const int n_first = n_sub;
+  const double p_vap = plant.params().supply.vapour_pressure_pa;
+  const PlantState x0 = x;
+  PlantState k1, k2, k3, k4, xt;
+  for (;;) {
+    const double h = dt_s / n_sub;
+    if (data.spool.h != h) {  // a new sub-step length: the spool's transitions for it
+      for (int i = 0; i < 2; ++i) {
+        const Plant::AxisConstants& k = plant.axis_constants(i);
+        data.spool.half[i] = spool_transition(k.wv_sq, k.two_zeta_wv, 0.5 * h);
+        data.spool.three_quarters[i] = spool_transition(k.wv_sq, k.two_zeta_wv, 0.75 * h);
+        data.spool.full[i] = spool_transition(k.wv_sq, k.two_zeta_wv, h);
+      }
+      data.spool.h = h;
+    }
+    x = x0;
+    Status st = Status::kOk;
+    if (!(cached_slope && first_slope_from_cache(plant, data, x, in, frozen, k1)) && (st = f(x, k1)) != Status::kOk)
+      return st;
+    double err = 0.0;
+    for (int n = 0; n < n_sub; ++n) {
+      xt = x + 0.5 * h * k1;
+      move_spools(plant, data.spool.half, in, x, xt);
+      if ((st = f(xt, k2)) != Status::kOk) return st;
+      xt = x + 0.75 * h * k2;
+      move_spools(plant, data.spool.three_quarters, in, x, xt);
+      if ((st = f(xt, k3)) != Status::kOk) return st;
+      xt = x + h * ((2.0 / 9.0) * k1 + (1.0 / 3.0) * k2 + (4.0 / 9.0) * k3);
+      move_spools(plant, data.spool.full, in, x, xt);
+      x = xt;
+      x.segment<4>(state::kP) = x.segment<4>(state::kP).cwiseMax(p_vap);
+      if ((st = f(x, k4, n + 1 == n_sub)) != Status::kOk) return st;
+      // the embedded estimate of the lengths, rates and pressures (the spools are exact), each over its tolerance
+      for (int j = 0; j < state::kSpool; ++j) {
+        const double e = h * ((-5.0 / 72.0) * k1(j) + (1.0 / 12.0) * k2(j) + (1.0 / 9.0) * k3(j) - 0.125 * k4(j));
+        err = std::max(err, std::abs(e) * (j < state::kSDot ? 1.0 / kTolS : j < state::kP ? 1.0 / kTolV : 1.0 / kTolP));
+      }
+      k1 = k4;
+    }
+    data.step_error = err;
+    if (err <= 1.0 || n_sub >= kMaxSubsteps) break;
+    if (n_sub == n_first) ++data.retried_steps;
+    n_sub = std::min(2 * n_sub, kMaxSubsteps);
+    cached_slope = false;  // the retry starts from x0 with its own first slope
+  }
+  finish_step(data, x, k4, F, in, frozen_mechanics);
+  return Status::kOk;
+}
+}  // namespace
+
 Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
-            MechanismUpdate update) noexcept {
+            MechanismUpdate update, Integrator integrator) noexcept {
   if (!(dt_s > 0) || !std::isfinite(dt_s) || substeps < 1) return Status::kNonFiniteInput;
   if (!x.allFinite() || !in.valve.allFinite()) return Status::kNonFiniteInput;
   // RK4 is stable for λ·h up to ≈ 2.8 on the real axis. Where the pressure states are stiff (a wide-open land
-  // whose drop is in the laminar region, an open relief valve) take as many sub-steps as keep λ·h ≤ 2.
+  // whose drop is in the laminar region, an open relief valve) take as many sub-steps as keep λ·h ≤ 2. The
+  // third-order rule is stable to λ·h ≈ 2.5: the same bound serves it.
   const double lam = pressure_stiffness(plant, x, in);
   const int n_sub = std::min(std::max(substeps, static_cast<int>(std::ceil(lam * dt_s / 2.0))), kMaxSubsteps);
   const double h = dt_s / n_sub;
   const double p_vap = plant.params().supply.vapour_pressure_pa;
   PlantState k1, k2, k3, k4, xt;
-  FrozenMechanics frozen;
+  FrozenMechanics frozen{Matrix2::Identity(), Vector2::Zero()};
   if (update == MechanismUpdate::kEveryStep) {
     // M and bias at the predicted mid-point of the step (s + ṡ·dt/2, ṡ + s̈·dt/2 with the last known s̈), so that
     // holding them over the step costs second-order, not first-order, error.
     const Vector2 sd = x.segment<2>(state::kSDot);
     const Vector2 s_mid = x.segment<2>(state::kS) + 0.5 * dt_s * sd;
     const Vector2 sd_mid = sd + 0.5 * dt_s * data.s_ddot;
-    const Status st = inverse_dynamics(plant.mechanism(), data.mech, s_mid, sd_mid, Vector2::Zero());
+    Vector2 F0;
+    Matrix2 M;
+    const Status st = map_inverse_dynamics(plant.mechanism(), plant.dynamics_map(), data.mech, s_mid, sd_mid,
+                                           Vector2::Zero(), F0, M, frozen.bias);
     if (st != Status::kOk) return st;
-    frozen.bias = data.mech.F;
-    const double det = data.mech.M.determinant();
+    const double det = M.determinant();
     if (!(det > 0)) return Status::kSingular;
-    frozen.M_inv = data.mech.M.inverse();
+    frozen.M_inv = M.inverse();
   }
   Vector2 F;
   auto f = [&](const PlantState& xs, PlantState& out, bool bookkeeping = false) {
     return update == MechanismUpdate::kEveryStage ? derivatives(plant, data, xs, in, out)
                                                   : derivatives_frozen(plant, data, frozen, xs, in, out, bookkeeping, F);
   };
+  if (integrator == Integrator::kRk3ExactSpool)
+    return step_rk3(plant, data, x, in, dt_s, n_sub, update == MechanismUpdate::kEveryStep, frozen, f, F);
   for (int n = 0; n < n_sub; ++n) {
     Status st = Status::kOk;
-    if (n == 0 && update == MechanismUpdate::kEveryStep && data.cache.valid && data.cache.supply_on == in.supply_on &&
-        data.cache.x == x) {
-      // The last step ended by evaluating the hydraulics at exactly this state: everything but the spool's
-      // response to the new command and the (newly frozen) mechanics carries over.
-      k1 = data.cache.x_dot;
-      for (int i = 0; i < 2; ++i) {
-        const Plant::AxisConstants& k = plant.axis_constants(i);
-        k1(state::kSpoolRate + i) = k.wv_sq * (std::clamp(in.valve(i), -1.0, 1.0) - x(state::kSpool + i)) -
-                                    k.two_zeta_wv * x(state::kSpoolRate + i);
-      }
-      k1.segment<2>(state::kSDot) = frozen.M_inv * (data.cache.force - frozen.bias);
+    if (n == 0 && update == MechanismUpdate::kEveryStep && first_slope_from_cache(plant, data, x, in, frozen, k1)) {
     } else if ((st = f(x, k1)) != Status::kOk) {
       return st;
     }
@@ -388,12 +448,7 @@ Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInput
     x.segment<4>(state::kP) = x.segment<4>(state::kP).cwiseMax(p_vap);
   }
   const Status st = f(x, k1, true);  // data at the end state
-  data.s_ddot = k1.segment<2>(state::kSDot);
-  data.cache.valid = st == Status::kOk && update == MechanismUpdate::kEveryStep;
-  data.cache.x = x;
-  data.cache.x_dot = k1;
-  data.cache.force = F;
-  data.cache.supply_on = in.supply_on;
+  finish_step(data, x, k1, F, in, st == Status::kOk && update == MechanismUpdate::kEveryStep);
   return st;
 }
 

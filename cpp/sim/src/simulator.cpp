@@ -1,44 +1,30 @@
 #include "loadersim/sim/simulator.hpp"
 
+#include "loadersim/sim/random.hpp"
+
 #include <cmath>
 #include <limits>
 
 namespace loadersim {
 namespace {
 
-// splitmix64: small, fast, deterministic; Box–Muller for Gaussian samples.
-struct Rng {
-  std::uint64_t x;
-  std::uint64_t next() noexcept {
-    std::uint64_t z = (x += 0x9E3779B97F4A7C15ull);
-    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
-    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
-    return z ^ (z >> 31);
-  }
-  double uniform() noexcept { return (static_cast<double>(next() >> 11) + 0.5) * (1.0 / 9007199254740992.0); }
-  // Box–Muller gives two independent samples per draw; keep the second for the next call.
-  double spare = 0.0;
-  bool has_spare = false;
-  double gauss() noexcept {
-    if (has_spare) {
-      has_spare = false;
-      return spare;
-    }
-    const double r = std::sqrt(-2.0 * std::log(uniform())), a = 6.283185307179586 * uniform();
-    spare = r * std::sin(a);
-    has_spare = true;
-    return r * std::cos(a);
-  }
-};
-
-double quantise(double v, double step) noexcept { return step > 0 ? step * std::round(v / step) : v; }
+// The nearest multiple of step (ties to even), without a library call: adding and subtracting 1.5·2^52 rounds a
+// double below 2^51 in magnitude to an integer in the default rounding mode.
+double quantise(double v, double step) noexcept {
+  if (!(step > 0)) return v;
+  const double q = v / step;
+  if (!(std::abs(q) < 2251799813685248.0)) return v;  // 2^51: a reading that large is left as it is
+  constexpr double kShift = 6755399441055744.0;        // 1.5·2^52
+  const double r = q >= 0 ? (q + kShift) - kShift : -((-q + kShift) - kShift);
+  return step * r;
+}
 
 }  // namespace
 
-Simulator::Simulator() { (void)configure(Controller(), SensorParams{}, SimulationParams{}); }
+Simulator::Simulator() { (void)configure(Plant(), Controller(), SensorParams{}, SimulationParams{}); }
 
-ConfigError Simulator::configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim,
-                                 const SupervisorParams& supervisor) {
+ConfigError Simulator::configure(const Plant& plant, const Controller& controller, const SensorParams& sensors,
+                                 const SimulationParams& sim, const SupervisorParams& supervisor) {
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
   if (!nonneg(sensors.displacement_resolution_m)) return {"sensors.displacement_resolution_m", "must be >= 0"};
   if (!nonneg(sensors.displacement_noise_m)) return {"sensors.displacement_noise_m", "must be >= 0"};
@@ -49,10 +35,34 @@ ConfigError Simulator::configure(const Controller& controller, const SensorParam
   if (sim.plant_substeps < 1 || sim.plant_substeps > 1000) return {"simulation.plant_substeps", "must be in [1, 1000]"};
   Supervisor sup;
   if (ConfigError e = sup.configure(controller, supervisor)) return e;
+  (void)normal_tables();  // built here, not in the first real-time step
+  plant_ = plant;
   supervisor_ = sup;
   sensors_ = sensors;
   sim_ = sim;
   return {};
+}
+
+ConfigError Simulator::configure(const SystemParams& p) {
+  Mechanism nominal;
+  if (ConfigError e = nominal.configure(p.mechanism)) return e;
+  ServoModel model;
+  if (ConfigError e = model.configure(nominal, p.hydraulics)) return e;
+  Controller controller;
+  if (ConfigError e = controller.configure(model, p.controller)) return e;
+  MechanismParams true_mechanism = p.mechanism;
+  HydraulicParams true_hydraulics = p.hydraulics;
+  if (ConfigError e = apply_truth(p.truth, true_mechanism, true_hydraulics)) return e;
+  Plant plant;
+  if (p.truth.nominal()) {
+    if (ConfigError e = plant.configure(nominal, true_hydraulics)) return e;
+  } else {
+    // The true machine must itself be valid; a factor that breaks it is reported against [truth].
+    Mechanism mechanism;
+    if (ConfigError e = mechanism.configure(true_mechanism)) return {"truth", "gives an invalid plant: " + e.what()};
+    if (ConfigError e = plant.configure(mechanism, true_hydraulics)) return {"truth", "gives an invalid plant: " + e.what()};
+  }
+  return configure(plant, controller, p.sensors, p.simulation, p.supervisor);
 }
 
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
@@ -61,10 +71,10 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   if (n <= 0) return Status::kOk;
   const Supervisor& sup = sim.supervisor();
   const Controller& ctl = sup.controller();
-  const Plant& plant = ctl.plant();
+  const Plant& plant = sim.plant();
   const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
-  Rng rng{sim.params().seed, 0.0, false};
+  Rng rng{sim.params().seed};
   const Vector2 s0 = sc.start == MotionState::kEngaged ? Vector2(s_ref[0], s_ref[1]) : sup.park_lengths();
   PlantState x;
   const Status st0 = plant.rest_state(s0, x);  // not real-time, once before the loop
@@ -116,7 +126,8 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       log.valve[2 * k] = pin.valve(0);
       log.valve[2 * k + 1] = pin.valve(1);
     }
-    const Status sp_st = step(plant, pdata, x, pin, dt, sim.params().plant_substeps, sim.params().mechanism_update);
+    const Status sp_st =
+        step(plant, pdata, x, pin, dt, sim.params().plant_substeps, sim.params().mechanism_update, sim.params().integrator);
     if (sp_st != Status::kOk || (sc_st != Status::kOk && result == Status::kOk)) {
       if (failed_at && *failed_at < 0) *failed_at = k;
       result = sp_st != Status::kOk ? sp_st : sc_st;
@@ -128,6 +139,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     if (log.s_measured) for (int i = 0; i < 2; ++i) log.s_measured[2 * k + i] = cin.s_meas(i);
     if (log.force) for (int i = 0; i < 2; ++i) log.force[2 * k + i] = pdata.force_hydraulic(i);
     if (log.force_demand) for (int i = 0; i < 2; ++i) log.force_demand[2 * k + i] = sout.controller.force_demand(i);
+    if (log.force_ff) for (int i = 0; i < 2; ++i) log.force_ff[2 * k + i] = sout.controller.force_ff(i);
     if (log.s_ref_applied) for (int i = 0; i < 2; ++i) log.s_ref_applied[2 * k + i] = sout.s_ref_applied(i);
     if (log.pressure) for (int j = 0; j < 4; ++j) log.pressure[4 * k + j] = x(state::kP + j);
     if (log.supply_power) log.supply_power[k] = pdata.supply_power_w;

@@ -143,19 +143,34 @@ def cmd_tune(args: argparse.Namespace) -> int:
     from .harness.tuning import tune, write_tune_report
 
     cfg = _config(args)
-    print(f"loadersim {__version__}: tuning the servo gains of {cfg.source} over 9 poses × 3 payloads × 3 βe")
-    res = tune(cfg, seed=args.seed, workers=args.workers, maxiter=args.maxiter, progress=True)
+    print(
+        f"loadersim {__version__}: {'checking' if args.check else 'tuning'} the servo gains of {cfg.source} over 9 "
+        "poses × 19 plants (payload × βe × valve gain, and the nominal), the controller's model as described"
+    )
+    if args.check:
+        from .harness.tuning import check
+
+        res = check(cfg, workers=args.workers)
+    else:
+        res = tune(
+            cfg,
+            seed=args.seed,
+            workers=args.workers,
+            maxiter=args.maxiter,
+            global_search=args.global_search,
+            progress=True,
+        )
     files = write_tune_report(res, args.out)
     print(
-        f"\n{'pose':<12}{'payload':>8}{'βe GPa':>8}{'bw1 Hz':>8}{'bw4 Hz':>8}{'PM min':>8}{'GM min':>8}"
+        f"\n{'pose':<12}{'payload':>8}{'βe':>6}{'kv':>6}{'bw1 Hz':>8}{'bw4 Hz':>8}{'PM min':>8}{'GM min':>8}"
         f"{'Ms max':>8}{'|T|max':>8}{'ζ min':>7}{'ff 8Hz dB 1/4':>15}  ok"
     )
     for p in res.points:
         m = p.metrics
         print(
-            f"{p.name:<12}{p.payload:>8.1f}{p.bulk_modulus_gpa:>8.1f}{p.bandwidth_hz[0]:>8.2f}{p.bandwidth_hz[1]:>8.2f}"
-            f"{min(m.pm_deg):>8.1f}{min(m.gm_db):>8.1f}{max(m.ms):>8.2f}{m.peak_t:>8.2f}{m.zeta_min:>7.3f}"
-            f"{p.ff_gain_db_8hz[0]:>8.2f}{p.ff_gain_db_8hz[1]:>7.2f}  {'yes' if p.meets else 'NO'}"
+            f"{p.name:<12}{p.payload:>8.1f}{p.bulk_modulus:>6.1f}{p.valve_gain:>6.2f}{p.bandwidth_hz[0]:>8.2f}"
+            f"{p.bandwidth_hz[1]:>8.2f}{min(m.pm_deg):>8.1f}{min(m.gm_db):>8.1f}{max(m.ms):>8.2f}{m.peak_t:>8.2f}"
+            f"{m.zeta_min:>7.3f}{p.ff_gain_db_8hz[0]:>8.2f}{p.ff_gain_db_8hz[1]:>7.2f}  {'yes' if p.meets else 'NO'}"
         )
     for a, g in zip("14", res.gains, strict=True):
         print(
@@ -163,11 +178,11 @@ def cmd_tune(args: argparse.Namespace) -> int:
             f"force_gain_per_n {g.force_gain_per_n:.3g} 1/N, flow_ff_gain {g.flow_ff_gain:.3g}"
         )
     ok = sum(p.meets for p in res.points)
-    nom = [p for p in res.points if p.ff_meets is not None]
+    ffp = [p for p in res.points if p.ff_meets is not None]
     print(
         f"worst linear bandwidth {res.worst_bandwidth_hz:.2f} Hz; {ok}/{len(res.points)} points meet every loop "
-        f"constraint; with feed-forward 8 Hz within ±1 dB and 15° at {sum(p.ff_meets for p in nom)}/{len(nom)} "
-        f"nominal-βe points; large-signal (2 Hz, 20/15 mm) tracking error "
+        f"constraint; with feed-forward at 8 Hz within ±1.5 dB (±1 dB at the nominal plant) and 15° at "
+        f"{sum(p.ff_meets for p in ffp)}/{len(ffp)} points; large-signal (2 Hz, 20/15 mm) tracking error "
         + " / ".join(f"{100 * e:.2f} %" for e in res.large_signal_error)
         + f" of the reference RMS; {res.evaluations} evaluations in {res.seconds:.0f} s"
     )
@@ -183,24 +198,16 @@ def cmd_bandwidth(args: argparse.Namespace) -> int:
     cfg = _config(args)
     points = measure_grid(cfg, amplitude_m=args.amplitude_mm * 1e-3, workers=args.workers, progress=True)
     files = write_bandwidth_report(points, args.out)
-    print(f"{'pose':<12}{'payload':>8}{'axis':>6}{'ff':>5}{'-3 dB, Hz':>11}{'@8 Hz dB':>10}{'@8 Hz deg':>11}")
-    for p in points:
-        print(
-            f"{p.pose:<12}{p.payload:>8.1f}{'14'[p.axis]:>6}{('on' if p.feedforward else 'off'):>5}"
-            f"{p.bandwidth_hz:>11.2f}{p.gain_db_8hz:>10.2f}{p.phase_deg_8hz:>11.1f}"
-        )
-    fb = [p.bandwidth_hz for p in points if not p.feedforward]
-    print(f"\nfeedback alone, worst −3 dB over the grid: {min(fb):.2f} Hz (required ≥ 8)")
-    for ff in (False, True):
-        lin = [p for p in points if p.feedforward == ff and p.linear_max_db_error_12hz is not None]
-        if lin:
-            db = max(p.linear_max_db_error_12hz for p in lin)
-            deg = max(p.linear_max_deg_error_12hz for p in lin)
-            ok = sum(p.linear_max_db_error_12hz <= 1 and p.linear_max_deg_error_12hz <= 5 for p in lin)
+    from .harness.grid import bandwidth_summary, truth_label
+
+    if args.verbose:
+        print(f"{'pose':<12}{'plant':>18}{'axis':>6}{'ff':>5}{'-3 dB, Hz':>11}{'@8 Hz dB':>10}{'@8 Hz deg':>11}")
+        for p in points:
             print(
-                f"linear prediction vs measurement up to 12 Hz, {'with feed-forward' if ff else 'feedback alone'}: "
-                f"worst {db:.2f} dB, {deg:.1f}°; {ok}/{len(lin)} points within 1 dB and 5°"
+                f"{p.pose:<12}{truth_label(p.truth):>18}{'14'[p.axis]:>6}{('on' if p.feedforward else 'off'):>5}"
+                f"{p.bandwidth_hz:>11.2f}{p.gain_db_8hz:>10.2f}{p.phase_deg_8hz:>11.1f}"
             )
+    print(bandwidth_summary(points))
     from .harness.margins import write_margins_report
 
     files["margins"], worst = write_margins_report(cfg, args.out)
@@ -244,6 +251,7 @@ def build_parser() -> argparse.ArgumentParser:
     bw.add_argument("--out", default="out/bandwidth", help="output folder (default: out/bandwidth)")
     bw.add_argument("--amplitude-mm", type=float, default=1.5, help="small-signal amplitude, mm (default 1.5)")
     bw.add_argument("--workers", type=int, default=2, help="parallel simulations (default 2)")
+    bw.add_argument("--verbose", action="store_true", help="print every point, not only the summary")
     bw.set_defaults(func=cmd_bandwidth)
     tn = sub.add_parser(
         "tune",
@@ -253,8 +261,18 @@ def build_parser() -> argparse.ArgumentParser:
     tn.add_argument("--gains", help="a gain file laid over the config: the search starts from it")
     tn.add_argument("--out", default="out/tune", help="output folder (default: out/tune)")
     tn.add_argument("--seed", type=int, default=1, help="optimiser seed (default 1)")
-    tn.add_argument("--maxiter", type=int, default=15, help="generations per round (default 15)")
+    tn.add_argument("--maxiter", type=int, default=15, help="generations of the global search per round (default 15)")
+    tn.add_argument(
+        "--global-search",
+        choices=("never", "auto", "always"),
+        default="never",
+        help="differential evolution: never (default: local search from the config's gains), auto (where the local "
+        "search leaves a constraint broken), always",
+    )
     tn.add_argument("--workers", type=int, default=2, help="parallel evaluations (default 2)")
+    tn.add_argument(
+        "--check", action="store_true", help="evaluate the configuration's gains over the grid, without a search"
+    )
     tn.set_defaults(func=cmd_tune)
     return parser
 

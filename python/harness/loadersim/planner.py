@@ -123,20 +123,21 @@ def force_accel_envelope(cfg: Config, mech: Mechanism, force_fraction: float, gr
     A1·p_s − A2·p_t and A2·p_s − A1·p_t; the static force that holds the pose, max|F_static|, is taken off, and
     what is left divided by max(|M_ii| + |M_ij|), the row sum of the actuator-space mass matrix covering the other
     actuator accelerating as hard. Worst case over a grid × grid of poses."""
-    from .sizing import _areas, _valve_gain
+    from .sizing import servo_model
 
+    model = servo_model(cfg)
     roll_max, pitch_max = mech.workspace
     r, p = np.meshgrid(np.linspace(-roll_max, roll_max, grid), np.linspace(-pitch_max, pitch_max, grid))
     s = mech.inverse(r.ravel(), p.ravel())
     zero = np.zeros_like(s)
     f_static = np.max(np.abs(mech.inverse_dynamics(s, zero, zero)), axis=0)
     M = np.abs(mech.mass_matrix(s))
-    ps, pt = cfg.hydraulics.supply.supply_pressure_pa, cfg.hydraulics.supply.tank_pressure_pa
     a_rest, a_drop = np.empty(2), np.empty(2)
     for i in range(2):
-        a1, a2 = _areas(cfg, i)
-        f0 = min(a1 * ps - a2 * pt, a2 * ps - a1 * pt)
-        c = (a1**3 + a2**3) / _valve_gain(cfg, i) ** 2
+        ax = model.axis(i)
+        f0 = min(ax.stall_push_n, ax.stall_pull_n)
+        # the capability's loss at 1 m/s is C itself (it falls as C·v², C = (A1³ + A2³)/Kv²)
+        c = ax.stall_push_n - float(model.force_capability_n(i, np.ones(1), np.ones(1))[0])
         m_row = float(np.max(M[:, i, 0] + M[:, i, 1]))
         a_rest[i] = (force_fraction * f0 - f_static[i]) / m_row
         a_drop[i] = force_fraction * c / m_row

@@ -1,4 +1,8 @@
-"""The whole configuration: mechanism, hydraulics, sensors, controller, supervisor, simulation.
+"""The whole configuration: mechanism, hydraulics, truth, sensors, controller, supervisor, simulation, plan.
+
+[mechanism] and [hydraulics] describe the rig: the controller's model (C++ ServoModel) is built from them. [truth]
+holds factors on that description for the simulated plant (C++ PlantTruth, plant/truth.hpp): absent, every
+factor is 1 and the plant is the machine described.
 
 ``Config.default()`` is the embedded default (configs/default.toml holds the same values); ``Config.from_toml``
 reads a file, where absent keys keep their defaults and every error names the file, line and field;
@@ -134,10 +138,15 @@ _PLAN = [
     ("force_fraction", "force_fraction", "f"),
     ("lead_in_s", "lead_in_s", "f"),
 ]
+_TRUTH = [
+    (k, k, "f") for k in ("payload", "bulk_modulus", "valve_gain", "friction", "supply_pressure", "valve_bandwidth")
+]
+TRUTH_KEYS = tuple(k for k, _, _ in _TRUTH)
 _SIMULATION = [
     ("plant_substeps", "plant_substeps", "i"),
     ("seed", "seed", "i"),
     ("mechanism_update", "mechanism_update", "s"),
+    ("integrator", "integrator", "s"),
 ]
 _SUPERVISOR = [
     ("soft_min_m", "soft_min_m", "v2"),
@@ -226,6 +235,7 @@ class Config:
 
     mechanism: _core.MechanismParams = field(default_factory=_core.MechanismParams.defaults)
     hydraulics: _core.HydraulicParams = field(default_factory=_core.HydraulicParams)
+    truth: _core.PlantTruth = field(default_factory=_core.PlantTruth)
     sensors: _core.SensorParams = field(default_factory=_core.SensorParams)
     controller: _core.ControllerParams = field(default_factory=_core.ControllerParams.defaults)
     supervisor: _core.SupervisorParams = field(default_factory=_core.SupervisorParams)
@@ -241,7 +251,7 @@ class Config:
     def from_dict(cls, doc: dict, source: str = "dict") -> Config:
         """Build from a parsed document; form errors raise ConfigFileError naming the field."""
         cfg = cls(source=source)
-        known = {"mechanism", "hydraulics", "sensors", "controller", "supervisor", "simulation", "plan"}
+        known = {"mechanism", "hydraulics", "truth", "sensors", "controller", "supervisor", "simulation", "plan"}
         for key in doc:
             if key not in known:
                 raise ConfigFileError(f"{key}: unknown section (known: {', '.join(sorted(known))})")
@@ -300,6 +310,11 @@ class Config:
             )
             axes[i].position = pid
         self.controller.axis = axes
+        _apply(self.truth, _sub(doc, "truth", ""), _TRUTH, "truth")
+        try:  # the factors' ranges, checked where they are read (the C++ apply_truth, as the binary does)
+            _core.apply_truth(self.truth, self.mechanism, self.hydraulics)
+        except ValueError as e:
+            raise ConfigFileError(str(e)) from None
         _apply(self.sensors, _sub(doc, "sensors", ""), _SENSORS, "sensors")
         _apply(self.supervisor, _sub(doc, "supervisor", ""), _SUPERVISOR, "supervisor")
         _apply(self.simulation, _sub(doc, "simulation", ""), _SIMULATION, "simulation")
@@ -323,6 +338,7 @@ class Config:
         return {
             "mechanism": mechanism_params_to_dict(self.mechanism),
             "hydraulics": h,
+            "truth": _dump(self.truth, _TRUTH),
             "sensors": _dump(self.sensors, _SENSORS),
             "controller": c,
             "supervisor": _dump(self.supervisor, _SUPERVISOR),
@@ -366,14 +382,38 @@ class Config:
         return other
 
     def with_payload(self, factor: float) -> Config:
-        """A copy with the platform's mass and inertia scaled together by `factor` (mass centre unchanged): the
-        payload cases of the operating grid (0.8 / 1 / 1.2)."""
+        """A copy describing a machine whose platform mass and inertia are scaled together by `factor` (mass
+        centre unchanged). Both sides change: the controller's model (its inverse-dynamics feed-forward) and the
+        plant. For a plant that differs from what the controller assumes, use `with_truth(payload=...)`."""
         if not (np.isfinite(factor) and factor > 0):
             raise ValueError(f"payload factor must be positive, got {factor!r}")
         other = self.copy()
         other.mechanism.platform_mass_kg *= factor
         other.mechanism.platform_inertia_kgm2 = np.asarray(other.mechanism.platform_inertia_kgm2) * factor
         return other
+
+    def with_truth(self, **factors: float) -> Config:
+        """A copy whose simulated plant differs from the rig described by these factors, while the controller's
+        model stays as described. Keys: payload (mass and inertia together, mass centre kept), bulk_modulus,
+        valve_gain, friction, supply_pressure, valve_bandwidth. A factor given replaces the configuration's own
+        for that key (factors are not multiplied); keys not given keep the configuration's. Unknown keys and bad
+        values raise ConfigFileError naming the key."""
+        other = self.copy()
+        truth = other.truth
+        for key, value in factors.items():
+            if key not in TRUTH_KEYS:
+                raise ConfigFileError(f"truth.{key}: unknown key (known: {', '.join(TRUTH_KEYS)})")
+            setattr(truth, key, _convert(value, "f", f"truth.{key}"))
+        try:  # the C++ range checks, the same ones Simulator and the controller binary apply
+            _core.apply_truth(truth, other.mechanism, other.hydraulics)
+        except ValueError as e:
+            raise ConfigFileError(str(e)) from None
+        other.truth = truth
+        return other
+
+    def truth_dict(self) -> dict:
+        """The truth factors as a dict (key → factor)."""
+        return _dump(self.truth, _TRUTH)
 
     def copy(self) -> Config:
         """An independent copy (the parameter objects are C++ values: copied through the dict form)."""

@@ -1,6 +1,8 @@
 """Closed-loop simulation: the C++ plant, servo controller and supervisor at fixed step (cpp/sim).
 
-The loop runs in C++ with the GIL released; numpy arrays come back, one row per controller sample.
+The Simulator holds the true plant (built from the configuration's description scaled by its [truth]) and the
+controller on its own model (built from the description alone), side by side. The loop runs in C++ with the GIL
+released; numpy arrays come back, one row per controller sample.
 """
 
 from __future__ import annotations
@@ -49,6 +51,7 @@ class SimulationResult:
     s_ref_applied: np.ndarray  # (N, 2) after the supervisor's limits, m
     force: np.ndarray  # (N, 2) A1·p1 − A2·p2, N
     force_demand: np.ndarray  # (N, 2) N
+    force_ff: np.ndarray  # (N, 2) the controller's inverse-dynamics feed-forward (its model's), N
     valve: np.ndarray  # (N, 2) commands applied, −1..1
     pressure: np.ndarray  # (N, 4) p1 cap, p1 rod, p4 cap, p4 rod, Pa
     supply_power: np.ndarray  # (N,) W: PS·Q_supply − PT·Q_return, what the power unit delivers
@@ -81,7 +84,7 @@ class Simulator:
         c = self.cfg
         try:
             self._core = _core.SimulatorCore(
-                c.mechanism, c.hydraulics, c.controller, c.sensors, c.simulation, c.supervisor
+                c.mechanism, c.hydraulics, c.truth, c.controller, c.sensors, c.simulation, c.supervisor
             )
         except ValueError as e:
             fieldname = str(e).split(":", 1)[0]
@@ -90,6 +93,21 @@ class Simulator:
     @property
     def dt_s(self) -> float:
         return self._core.dt_s
+
+    @property
+    def plant(self):
+        """The true plant (C++ `Plant`): areas, volumes, rest_state, derivatives, linearize."""
+        return self._core.plant
+
+    @property
+    def controller(self):
+        """The controller (C++ `Controller`) on its own model: `.model` (C++ `ServoModel`), `.linearize`."""
+        return self._core.controller
+
+    @property
+    def model(self):
+        """What the controller knows of the rig (C++ `ServoModel`)."""
+        return self._core.controller.model
 
     def _check_time(self, t) -> np.ndarray:
         t = np.asarray(t, dtype=float)
@@ -131,6 +149,7 @@ class Simulator:
                     "s_ref_applied",
                     "force",
                     "force_demand",
+                    "force_ff",
                     "valve",
                     "pressure",
                     "supply_power",

@@ -1,7 +1,8 @@
 """Sizing figures of the hydraulic plant (docs/hydraulics.md): the demands of the reference motions, the force
 capability against them at every instant, the hydraulic natural frequencies, the lowest coupled mode.
 
-``loadersim sizing`` prints them for a configuration.
+The figures are of the rig as described (the configuration's [mechanism] and [hydraulics]), read through the
+C++ ServoModel, where the formulas live (cpp/hydraulics/params.hpp). ``loadersim sizing`` prints them.
 """
 
 from __future__ import annotations
@@ -10,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from . import _core
 from .mechanism import Mechanism
 from .settings import Config
 
@@ -40,42 +42,27 @@ def demand(cfg: Config, roll_deg: float, pitch_deg: float, f_hz: float, n: int =
     return Demand(f"{roll_deg:g}°/{pitch_deg:g}° at {f_hz:g} Hz", t, sd, m.inverse_dynamics(s, sd, sdd))
 
 
-def _areas(cfg: Config, i: int) -> tuple[float, float]:
-    c = cfg.hydraulics.cylinder[i]
-    a1 = np.pi / 4 * c.bore_m**2
-    return a1, a1 - np.pi / 4 * c.rod_m**2
+def servo_model(cfg: Config):
+    """The C++ ServoModel of the rig described by `cfg` (what the controller knows of it)."""
+    return _core.ServoModel(cfg.mechanism, cfg.hydraulics)
 
 
-def _valve_gain(cfg: Config, i: int) -> float:
-    """Kv = QN/√ΔpN of valve i, m³/(s·√Pa), per metering land (the C++ plant's valve_gain)."""
-    v = cfg.hydraulics.valve[i]
-    return v.rated_flow_m3ps / np.sqrt(v.rated_drop_pa)
-
-
-def capability(cfg: Config, i: int, force: np.ndarray, s_dot: np.ndarray) -> np.ndarray:
+def capability(cfg: Config, i: int, force: np.ndarray, s_dot: np.ndarray, model=None) -> np.ndarray:
     """Force actuator i can give in the direction of `force` at velocity `s_dot`, valve fully open that way:
     the supply pressure less the drop its flow needs on each land (Q = Kv·√Δp). Where the motion opposes the
-    force (the load drives the piston) the stall force is taken, a lower bound."""
-    a1, a2 = _areas(cfg, i)
-    kv = _valve_gain(cfg, i)
-    ps, pt = cfg.hydraulics.supply.supply_pressure_pa, cfg.hydraulics.supply.tank_pressure_pa
-    push = np.where(
-        s_dot >= 0, a1 * (ps - (a1 * s_dot / kv) ** 2) - a2 * (pt + (a2 * s_dot / kv) ** 2), a1 * ps - a2 * pt
-    )
-    pull = np.where(
-        s_dot <= 0, a2 * (ps - (a2 * s_dot / kv) ** 2) - a1 * (pt + (a1 * s_dot / kv) ** 2), a2 * ps - a1 * pt
-    )
-    return np.where(force >= 0, push, pull)
+    force (the load drives the piston) the stall force is taken, a lower bound. (C++
+    hydraulics::force_capability_n, through the ServoModel.)"""
+    model = servo_model(cfg) if model is None else model
+    f = np.asarray(force, dtype=float)
+    v = np.broadcast_to(np.asarray(s_dot, dtype=float), f.shape)
+    out = model.force_capability_n(i, np.where(f >= 0, 1.0, -1.0).ravel(), np.ascontiguousarray(v).ravel())
+    return np.asarray(out).reshape(f.shape)
 
 
-def natural_frequency_hz(cfg: Config, i: int, s: float, mass_kg: float) -> float:
-    """ωh² = βe/m·(A1²/V1 + A2²/V2) at length s (V from the dead volumes and the stroke)."""
-    a1, a2 = _areas(cfg, i)
-    c = cfg.hydraulics.cylinder[i]
-    x = s - cfg.mechanism.end_stop_min_m[i]
-    stroke = cfg.mechanism.end_stop_max_m[i] - cfg.mechanism.end_stop_min_m[i]
-    v1, v2 = c.dead_volume_cap_m3 + a1 * x, c.dead_volume_rod_m3 + a2 * (stroke - x)
-    return float(np.sqrt(cfg.hydraulics.supply.bulk_modulus_pa / mass_kg * (a1**2 / v1 + a2**2 / v2)) / (2 * np.pi))
+def natural_frequency_hz(cfg: Config, i: int, s: float, mass_kg: float, model=None) -> float:
+    """ωh² = βe/m·(A1²/V1 + A2²/V2) at length s (V from the dead volumes and the stroke), Hz."""
+    model = servo_model(cfg) if model is None else model
+    return float(model.natural_frequency_rad(i, float(s), float(mass_kg)) / (2 * np.pi))
 
 
 def lowest_coupled_mode(cfg: Config, grid: int = 21, payloads=(0.8, 1.0, 1.2)) -> tuple[float, float, float, float]:
@@ -86,12 +73,13 @@ def lowest_coupled_mode(cfg: Config, grid: int = 21, payloads=(0.8, 1.0, 1.2)) -
     for pl in payloads:
         c = cfg.with_payload(pl)
         m = _mechanism(c)
+        model = servo_model(c)
         rmax, pmax = m.workspace
         r, p = np.meshgrid(np.linspace(-rmax, rmax, grid), np.linspace(-pmax, pmax, grid))
         s = m.inverse(r.ravel(), p.ravel())
         M = m.mass_matrix(s)
         for k in range(s.shape[0]):
-            kdiag = [natural_frequency_hz(c, i, s[k, i], 1.0) ** 2 * (2 * np.pi) ** 2 for i in range(2)]
+            kdiag = [model.natural_frequency_rad(i, float(s[k, i]), 1.0) ** 2 for i in range(2)]
             lam = np.linalg.eigvals(np.linalg.solve(M[k], np.diag(kdiag)))
             f = float(np.sqrt(np.min(lam.real)) / (2 * np.pi))
             if f < best[0]:

@@ -1,12 +1,13 @@
-"""Tuning harness (issue 4): the closed-loop frequency response measured on the nonlinear C++ simulation
-(frequency, grid); the python-control model of the PID, equation for equation (pid_model); the linear closed
-loop at an operating point (linear; fastloop, the same as numpy matrices); its robustness figures (margins); and
-the model-based gain search over the operating grid (tuning).
+"""Tuning harness: the closed-loop frequency response measured on the nonlinear C++ simulation (frequency,
+grid: over poses × the truth grid, the plant varied and the controller's model as described); the python-control
+model of the PID from the C++ equations (pid_model); the linear closed loop at an operating point, assembled from
+the C++ linearisations of the plant and of the controller (linear; fastloop, the same as numpy matrices); its
+robustness figures (margins); and the model-based gain search over the grid (tuning).
 """
 
 from .frequency import first_crossing_hz, measure_frequency_response
-from .grid import BandwidthPoint, measure_grid, operating_poses, write_bandwidth_report
-from .linear import linear_model, linear_plant, reference_response
+from .grid import BandwidthPoint, bandwidth_summary, measure_grid, operating_poses, truth_grid, write_bandwidth_report
+from .linear import linear_model, linear_plant, linearize_controller, linearize_plant, reference_response
 from .margins import LoopMetrics, loop_metrics, write_margins_report
 from .pid_model import initial_state, pid_statespace, pid_transfer_functions
 from .tuning import Constraints, TuneResult, tune, write_tune_report
@@ -16,10 +17,13 @@ __all__ = [
     "Constraints",
     "LoopMetrics",
     "TuneResult",
+    "bandwidth_summary",
     "first_crossing_hz",
     "initial_state",
     "linear_model",
     "linear_plant",
+    "linearize_controller",
+    "linearize_plant",
     "loop_metrics",
     "measure_frequency_response",
     "measure_grid",
@@ -27,6 +31,7 @@ __all__ = [
     "pid_statespace",
     "pid_transfer_functions",
     "reference_response",
+    "truth_grid",
     "tune",
     "write_bandwidth_report",
     "write_margins_report",

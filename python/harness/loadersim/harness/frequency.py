@@ -2,7 +2,7 @@
 
 Each frequency is its own simulation (independent, so they run in parallel threads: the C++ loop releases
 the GIL). The platform starts at rest at the pose; the reference is pose + amplitude·sin(ωt) on the chosen
-actuator (the other holds), with consistent ṡ and s̈; after `settle_periods` the response is fitted by least
+actuator (the other holds), with consistent ṡ and s̈; after a settling time the response is fitted by least
 squares to a + b·sin ωt + c·cos ωt over whole periods. Sensor noise is switched off for the measurement (it
 would only add variance); everything else is the configured loop, supervisor included.
 """
@@ -16,7 +16,7 @@ import numpy as np
 from ..settings import Config
 from ..simulator import Simulator
 
-__all__ = ["first_crossing_hz", "measure_frequency_response"]
+__all__ = ["first_crossing_hz", "measure_frequency_response", "measurement_simulator"]
 
 
 def _one(
@@ -27,11 +27,16 @@ def _one(
     amplitude_m: float,
     settle_periods: int,
     measure_periods: int,
+    settle_s: float = 0.0,
+    measure_s: float = 0.0,
 ) -> tuple[float, float, str]:
     dt = sim.dt_s
     w = 2 * np.pi * f_hz
-    n_settle = round(settle_periods / f_hz / dt)
-    n_measure = round(measure_periods / f_hz / dt)
+    # whole periods: at least the counts given, and at least the durations given
+    p_settle = max(settle_periods, int(np.ceil(settle_s * f_hz - 1e-9)))
+    p_measure = max(measure_periods, int(np.ceil(measure_s * f_hz - 1e-9)))
+    n_settle = round(p_settle / f_hz / dt)
+    n_measure = round(p_measure / f_hz / dt)
     t = np.arange(n_settle + n_measure) * dt
     s = np.tile(s0, (t.size, 1))
     sd = np.zeros_like(s)
@@ -51,6 +56,16 @@ def _one(
     return float(np.hypot(b, c) / amplitude_m), float(np.degrees(np.arctan2(c, b))), final
 
 
+def measurement_simulator(cfg: Config, payload: float = 1.0, feedforward: bool = True) -> Simulator:
+    """The Simulator a measurement runs on: `cfg` (with the payload factor applied to the machine described:
+    `Config.with_payload`), the feed-forward on or off, the sensor noise off."""
+    c = cfg.with_payload(payload) if payload != 1.0 else cfg.copy()
+    c.controller.feedforward = bool(feedforward)
+    c.sensors.displacement_noise_m = 0.0
+    c.sensors.pressure_noise_pa = 0.0
+    return Simulator(c)
+
+
 def measure_frequency_response(
     cfg: Config,
     axis: int,
@@ -59,16 +74,23 @@ def measure_frequency_response(
     pose=(0.0, 0.0),
     payload: float = 1.0,
     feedforward: bool = True,
-    settle_periods: int = 4,
-    measure_periods: int = 6,
+    settle_periods: int = 2,
+    measure_periods: int = 2,
     workers: int = 2,
     strict: bool = True,
+    sim: Simulator | None = None,
+    settle_s: float = 0.5,
+    measure_s: float = 1.0,
 ):
     """Gain (s/s_ref, absolute) and phase (deg) of `axis` (0: actuator 1, 1: actuator 4) at `freqs_hz` (Hz),
     measured on the nonlinear C++ loop at `pose` = (roll, pitch) rad with the payload factor (mass and inertia
-    scaled together). Returns (freqs_hz, gain, phase_deg). A point where the supervisor left ENGAGED or one of
-    its limits acted is not a measurement of the servo loop: with `strict` it raises RuntimeError, otherwise
-    that point's gain and phase are NaN (and `first_crossing_hz` skips it)."""
+    scaled together; `Config.with_payload`), the configuration's truth as its plant. Returns (freqs_hz, gain,
+    phase_deg). A point where the supervisor left ENGAGED or one of its limits acted is not a measurement of the
+    servo loop: with `strict` it raises RuntimeError, otherwise that point's gain and phase are NaN (and
+    `first_crossing_hz` skips it). `sim`: a `measurement_simulator(cfg, payload, feedforward)` built already.
+    Each frequency settles for whole periods, at least `settle_periods` and `settle_s` (the loop's slowest mode,
+    the integral corner, has decayed well within 0.5 s), then is fitted over at least `measure_periods` and
+    `measure_s`: a least-squares fit over whole periods of a steady response needs no more."""
     if axis not in (0, 1):
         raise ValueError(f"axis must be 0 (actuator 1) or 1 (actuator 4), got {axis!r}")
     freqs = np.asarray(freqs_hz, dtype=float)
@@ -76,17 +98,18 @@ def measure_frequency_response(
         raise ValueError("freqs_hz must be a non-empty 1-D array of positive frequencies")
     if not (np.isfinite(amplitude_m) and amplitude_m > 0):
         raise ValueError(f"amplitude_m must be positive, got {amplitude_m!r}")
-    c = cfg.with_payload(payload)
-    c.controller.feedforward = bool(feedforward)
-    c.sensors.displacement_noise_m = 0.0
-    c.sensors.pressure_noise_pa = 0.0
-    sim = Simulator(c)
+    sim = measurement_simulator(cfg, payload, feedforward) if sim is None else sim
     from ..mechanism import Mechanism
 
-    s0 = Mechanism(c.mechanism).inverse(float(pose[0]), float(pose[1]))
+    s0 = Mechanism(sim.cfg.mechanism).inverse(float(pose[0]), float(pose[1]))
     with ThreadPoolExecutor(max_workers=max(1, workers)) as ex:
         results = list(
-            ex.map(lambda f: _one(sim, s0, axis, float(f), amplitude_m, settle_periods, measure_periods), freqs)
+            ex.map(
+                lambda f: _one(
+                    sim, s0, axis, float(f), amplitude_m, settle_periods, measure_periods, settle_s, measure_s
+                ),
+                freqs,
+            )
         )
     valid = np.array([final == "ENGAGED" for _, _, final in results])
     if strict and not valid.all():

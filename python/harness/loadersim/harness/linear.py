@@ -1,172 +1,123 @@
-"""Linear model of the servo loop at one operating point (pose, payload), built analytically from the parameters
-the C++ plant and controller use, as python-control systems with named signals.
+"""Linear model of the servo loop at one operating point, as python-control systems with named signals,
+assembled from the C++ linearisations: nothing physical is derived here.
 
-Plant, per actuator i, small deviations about rest at the pose (continuous time):
-    spool        ẍv = ωv²·(u − xv) − 2ζv·ωv·ẋv
-    flows        q1 = Kq1·xv − Kc·δp1,  q2 = −Kq2·xv − Kc·δp2,  Kc = 2·Kc0 (null leakage, both lands)
-                 Kq = Kv·(√Δp_in + √Δp_out)/2: the mean of the metering slopes either side of null (the land
-                 that opens differs with the sign of xv; zero lap)
-    chambers     δṗ1 = βe/V1·(q1 − A1·δṡ − C_il·(δp1 − δp2)),  δṗ2 = βe/V2·(q2 + A2·δṡ + C_il·(δp1 − δp2))
-    mechanics    M·δs̈ = δF − K·δs,  δF_i = A1·δp1 − A2·δp2 − b·δṡ_i
-                 M the actuator-space mass matrix and K = ∂F_static/∂s (central differences of the inverse
-                 dynamics at rest), both from the kinematics core; Coulomb and Stribeck friction are left out
-                 (they are what a small-signal amplitude of a few mm keeps small against the inertial force).
-Operating pressures are the C++ rest state at the pose (`Simulator.run` starts there).
-The plant is sampled with a zero-order hold at the controller period; the command computed at sample k acts
-from k + 1 (a one-sample delay); the controller is pid_model's exact discrete PID plus the inner force loop
-u = K_F·(F_d − F_m) + u_ff, with the linearised feed-forwards when asked (see `linear_model`).
+- The plant: `Plant.linearize` (cpp/plant/linearize.hpp) about the true plant's rest state at the pose: the
+  analytic derivatives of the laws the simulation integrates, with the mean metering slope across the valve's
+  null and Coulomb/Stribeck friction left out (at a few millimetres the piston moves far faster than their
+  slope region). States in the C++ order: s (2), ṡ (2), chamber pressures (4), spool positions (2), spool
+  rates (2); input the valve commands; outputs s and F_m = A1·p1 − A2·p2.
+- The controller: `Controller.linearize` (cpp/controller/linearize.hpp) on its own ServoModel, at the pose with
+  the pressures the plant's transducers read there: the PIDs (`pid_linear`), the force gains, and the linearised
+  inverse-dynamics and flow feed-forwards.
+
+The configuration's [truth] makes the two differ: the plant is the true one, the controller's feed-forwards are
+its model's. The plant is sampled with a zero-order hold at the controller period; the command computed at
+sample k acts from k + 1 (a one-sample delay).
 """
 
 from __future__ import annotations
+
+from dataclasses import dataclass
 
 import numpy as np
 
 from ..mechanism import Mechanism
 from ..settings import Config
 from ..simulator import Simulator
-from ..sizing import _areas, _valve_gain
-from .pid_model import pid_statespace
 
-__all__ = ["linear_model", "linear_plant", "reference_response"]
+__all__ = ["PLANT_STATES", "OperatingPoint", "linear_model", "linear_plant", "operating_point", "reference_response"]
 
-
-def _rest_pressures(cfg: Config, s0: np.ndarray) -> np.ndarray:
-    sim = Simulator(cfg)
-    t = np.arange(2) * sim.dt_s
-    return sim.run(t, np.tile(s0, (2, 1)), np.zeros((2, 2)), np.zeros((2, 2))).pressure[0]
+PLANT_STATES = ("s1", "s4", "sd1", "sd4", "pcap1", "prod1", "pcap4", "prod4", "xv1", "xv4", "xvdot1", "xvdot4")
 
 
-def _operating_point(cfg: Config, pose, payload: float):
-    """(scaled config, s0, M, K = ∂F_static/∂s, rest pressures (4)) at the pose."""
-    c = cfg.with_payload(payload)
-    mech = Mechanism(c.mechanism)
-    s0 = mech.inverse(float(pose[0]), float(pose[1]))
-    M = mech.mass_matrix(s0)
-    h = 1e-6
-    K = np.zeros((2, 2))
-    zero = [0.0, 0.0]
-    for j in range(2):
-        d = np.zeros(2)
-        d[j] = h
-        K[:, j] = (mech.inverse_dynamics(s0 + d, zero, zero) - mech.inverse_dynamics(s0 - d, zero, zero)) / (2 * h)
-    return c, s0, M, K, _rest_pressures(c, s0)
+@dataclass
+class OperatingPoint:
+    """The plant and the controller linearised at rest at one pose."""
+
+    cfg: Config  # the configuration the point was built from (payload applied)
+    s0: np.ndarray  # (2,) lengths, m
+    x0: np.ndarray  # (12,) the true plant's rest state
+    A: np.ndarray  # (12, 12) continuous plant
+    B: np.ndarray  # (12, 2)
+    C: np.ndarray  # (4, 12): s1, s4, F_m1, F_m4
+    D: np.ndarray  # (4, 2)
+    controller: object  # _core.ControllerLinearization (the model's feed-forwards, the PIDs, K_F)
+    dt_s: float
+
+    @property
+    def pressures(self) -> np.ndarray:
+        """(4,) chamber pressures at rest (what the transducers read), Pa."""
+        return self.x0[4:8]
+
+
+def operating_point(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, sim: Simulator | None = None) -> OperatingPoint:
+    """Linearise plant and controller at rest at `pose` = (roll, pitch) rad. `payload` scales the machine
+    described (`Config.with_payload`: both sides); the configuration's truth scales the plant alone. `sim`, a
+    Simulator already built from the same configuration, saves building another."""
+    c = cfg.with_payload(payload) if payload != 1.0 else cfg
+    sim = Simulator(c) if sim is None or payload != 1.0 else sim
+    s0 = Mechanism(c.mechanism).inverse(float(pose[0]), float(pose[1]))
+    x0 = np.asarray(sim.plant.rest_state(s0))
+    A, B, C, D = sim.plant.linearize(x0, x0[8:10])  # the command that holds the spool where it rests
+    lin = sim.controller.linearize(s0, x0[4:8])
+    return OperatingPoint(c, s0, x0, np.asarray(A), np.asarray(B), np.asarray(C), np.asarray(D), lin, sim.dt_s)
+
+
+def linearize_plant(cfg: Config, pose=(0.0, 0.0), truth: dict | None = None):
+    """The true plant's continuous (A (12, 12), B (12, 2), C (4, 12), D (4, 2)) about its rest state at `pose`
+    (C++ `Plant::linearize`): states PLANT_STATES, inputs the valve commands, outputs s1, s4, F_m1, F_m4. `truth`:
+    [truth] factors laid over the configuration's own (`Config.with_truth`), or None for the configuration's."""
+    op = operating_point(cfg.with_truth(**truth) if truth else cfg, pose)
+    return op.A, op.B, op.C, op.D
+
+
+def linearize_controller(cfg: Config, pose=(0.0, 0.0), truth: dict | None = None):
+    """The controller's linear form (C++ `ControllerLinearization`: the PIDs' state spaces, the force gains and
+    the feed-forwards of its own model) at rest at `pose`, with the chamber pressures the true plant's transducers
+    read there (which depend on the truth)."""
+    return operating_point(cfg.with_truth(**truth) if truth else cfg, pose).controller
 
 
 def linear_plant(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0):
-    """Continuous-time StateSpace of the plant: inputs u (valve commands, 2), outputs s (2, deviations, m) and
-    F_m (2, hydraulic forces A1·p1 − A2·p2, deviations, N). States per actuator: xv, ẋv, p1, p2; then s, ṡ."""
-    return _plant_at(_operating_point(cfg, pose, payload))
+    """Continuous-time StateSpace of the true plant at rest at the pose: inputs u1, u4 (valve commands),
+    outputs s1, s4 (m) and Fm1, Fm4 (A1·p1 − A2·p2, N), deviations; states PLANT_STATES."""
+    return _plant_ss(operating_point(cfg, pose, payload))
 
 
-def _plant_at(op):
+def _plant_ss(op: OperatingPoint):
     import control as ct
 
-    c, s0, M, K, p = op
-    sup = c.hydraulics.supply
-    PS, PT, beta = sup.supply_pressure_pa, sup.tank_pressure_pa, sup.bulk_modulus_pa
-    # layout: actuator i → xv 4i, ẋv 4i+1, p1 4i+2, p2 4i+3 ... with 2 actuators that is 0..7; s 8..9; ṡ 10..11
-    n = 12
-    A = np.zeros((n, n))
-    B = np.zeros((n, 2))
-    Cs = np.zeros((2, n))
-    Cf = np.zeros((2, n))
-    Minv = np.linalg.inv(M)
-    F_rows = np.zeros((2, n))  # δF as a function of the state
-    for i in range(2):
-        v, cy = c.hydraulics.valve[i], c.hydraulics.cylinder[i]
-        wv = 2 * np.pi * v.bandwidth_hz
-        kv = _valve_gain(c, i)
-        A1, A2 = _areas(c, i)
-        p1, p2 = p[2 * i], p[2 * i + 1]
-        kq1 = kv * (np.sqrt(PS - p1) + np.sqrt(p1 - PT)) / 2
-        kq2 = kv * (np.sqrt(PS - p2) + np.sqrt(p2 - PT)) / 2
-        kc = 2 * v.null_leakage_m3ps_pa
-        cil = cy.internal_leakage_m3ps_pa
-        V1, V2 = _volumes(c, s0, i)
-        xv, xvd, ip1, ip2, isx, isd = 4 * i, 4 * i + 1, 4 * i + 2, 4 * i + 3, 8 + i, 10 + i
-        A[xv, xvd] = 1.0
-        A[xvd, xv] = -(wv**2)
-        A[xvd, xvd] = -2 * v.damping * wv
-        B[xvd, i] = wv**2
-        A[ip1, xv] = beta / V1 * kq1
-        A[ip1, ip1] = -beta / V1 * (kc + cil)
-        A[ip1, ip2] = beta / V1 * cil
-        A[ip1, isd] = -beta / V1 * A1
-        A[ip2, xv] = -beta / V2 * kq2
-        A[ip2, ip2] = -beta / V2 * (kc + cil)
-        A[ip2, ip1] = beta / V2 * cil
-        A[ip2, isd] = beta / V2 * A2
-        F_rows[i, ip1], F_rows[i, ip2], F_rows[i, isd] = A1, -A2, -cy.viscous_nspm
-        Cs[i, isx] = 1.0
-        Cf[i, ip1], Cf[i, ip2] = A1, -A2
-    for i in range(2):
-        A[8 + i, 10 + i] = 1.0
-    A[10:12, :] = Minv @ F_rows
-    A[10:12, 8:10] -= Minv @ K
-    C = np.vstack([Cs, Cf])
-    names = [f"{q}{a}" for a in ("1", "4") for q in ("xv", "xvdot", "pcap", "prod")] + ["s1", "s4", "sd1", "sd4"]
-    return ct.ss(A, B, C, np.zeros((4, 2)), inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=names)
-
-
-def _volumes(c: Config, s: np.ndarray, i: int) -> tuple[float, float]:
-    """Cap and rod chamber volumes of actuator i at the lengths s, m³ (as Plant::volumes inside the stroke)."""
-    cy = c.hydraulics.cylinder[i]
-    A1, A2 = _areas(c, i)
-    lo, hi = c.mechanism.end_stop_min_m[i], c.mechanism.end_stop_max_m[i]
-    x = s[i] - lo
-    return cy.dead_volume_cap_m3 + A1 * x, cy.dead_volume_rod_m3 + A2 * (hi - lo - x)
-
-
-def _land_roots(c: Config, p: np.ndarray, i: int) -> tuple[tuple[float, float], tuple[float, float]]:
-    """(√d1, √d2) of the cap and rod lands, as the C++ feed-forward takes them (floored at Δp_min), for
-    ṡ_ref ≥ 0 and for ṡ_ref < 0, at the pressures p (4)."""
-    sup, floor = c.hydraulics.supply, c.controller.min_valve_drop_pa
-    PS, PT = sup.supply_pressure_pa, sup.tank_pressure_pa
-    p1, p2 = p[2 * i], p[2 * i + 1]
-    r = lambda d: float(np.sqrt(max(d, floor)))  # noqa: E731
-    return (r(PS - p1), r(p2 - PT)), (r(p1 - PT), r(PS - p2))
-
-
-def flow_ff_scale(c: Config, p: np.ndarray, i: int) -> float:
-    """∂u_ff/∂ṡ_ref of the C++ flow feed-forward (u_ff = k_flow·ṡ·(A1² + A2²)/(Kv·(A1·√d1 + A2·√d2))) at the
-    rest pressures p (4), per unit k_flow, averaged over both flow directions (the land drops d1, d2 switch with
-    the sign of ṡ_ref), s/m."""
-    A1, A2 = _areas(c, i)
-    kv = _valve_gain(c, i)
-    return float(sum(0.5 * (A1**2 + A2**2) / (kv * (A1 * r1 + A2 * r2)) for r1, r2 in _land_roots(c, p, i)))
-
-
-def compressibility_ff_scale(c: Config, p: np.ndarray, s0: np.ndarray, i: int) -> float:
-    """∂u_ff/∂Ḟ_ff of the C++ flow feed-forward's compressibility part (u = k_flow·Ḟ_ff/(βe·Kv·(A1·√d1/V1 +
-    A2·√d2/V2))) at the rest pressures p (4) and the chamber volumes at s0, per unit k_flow, averaged over both
-    flow directions, 1/(N/s)."""
-    A1, A2 = _areas(c, i)
-    V1, V2 = _volumes(c, s0, i)
-    k = c.hydraulics.supply.bulk_modulus_pa * _valve_gain(c, i)
-    return float(sum(0.5 / (k * (A1 * r1 / V1 + A2 * r2 / V2)) for r1, r2 in _land_roots(c, p, i)))
+    return ct.ss(
+        op.A, op.B, op.C, op.D, inputs=["u1", "u4"], outputs=["s1", "s4", "Fm1", "Fm4"], states=list(PLANT_STATES)
+    )
 
 
 def linear_model(
     cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, feedforward: bool | None = None, loop_breaks: bool = False
 ):
     """Discrete closed loop (dt = controller period) assembled with `interconnect` from the ZOH-sampled plant,
-    the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the linearised
-    inverse-dynamics (F_ff = k_id·(M·δs̈_ref + K·δs_ref)) and flow feed-forwards, u_ff = k_flow·(δṡ_ref·
-    `flow_ff_scale` + Ḟ_ff·`compressibility_ff_scale`), Ḟ_ff the backward difference of F_ff and both scales
-    the mean over both flow directions. `feedforward` defaults to the configuration's switches.
-    Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s) and rdd1, rdd4 (m/s²);
-    outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N). With `loop_breaks`, extra
-    inputs d1, d4 (added to the valve commands) and dF1, dF4 (added to the force demands) come last: the
-    response of u_i to d_i is the input sensitivity 1/(1 + L_i) with the loop broken at that valve input and
-    every other loop closed; that of Fd_i to dF_i the same at the position loop, inner loop closed."""
+    the one-sample command delay, the two PIDs, the force loops and, with feed-forward, the controller's
+    linearised inverse-dynamics feed-forward F_ff = P_id·δs_ref + V_id·δṡ_ref + M_id·δs̈_ref and flow
+    feed-forward u_ff = g_v·δṡ_ref + g_F·Ḟ_ff (Ḟ_ff the backward difference of F_ff). `feedforward` defaults to
+    the configuration's switches. Inputs r1, r4 (reference deviations, m) and, with feed-forward, rd1, rd4 (m/s)
+    and rdd1, rdd4 (m/s²); outputs s1, s4 (m), u1, u4 (valve commands) and Fd1, Fd4 (force demands, N). With
+    `loop_breaks`, extra inputs d1, d4 (added to the valve commands) and dF1, dF4 (added to the force demands)
+    come last: the response of u_i to d_i is the input sensitivity 1/(1 + L_i) with the loop broken at that valve
+    input and every other loop closed; that of Fd_i to dF_i the same at the position loop, inner loop closed."""
+    c = cfg.copy()
+    if feedforward is not None:
+        c.controller.feedforward = bool(feedforward)
+    return closed_loop_ss(operating_point(c, pose, payload), loop_breaks)
+
+
+def closed_loop_ss(op: OperatingPoint, loop_breaks: bool = False):
+    """The interconnected discrete closed loop of `linear_model` at an operating point."""
     import control as ct
 
-    ctl = cfg.controller
-    ff = ctl.feedforward if feedforward is None else bool(feedforward)
-    use_id, use_flow = ff and ctl.id_feedforward, ff and ctl.flow_feedforward
-    dt = Simulator(cfg).dt_s
-    op = _operating_point(cfg, pose, payload)
-    P = ct.sample_system(_plant_at(op), dt, "zoh", name="plant")
+    lin = op.controller
+    dt = op.dt_s
+    ff = bool(op.cfg.controller.feedforward)
+    P = ct.sample_system(_plant_ss(op), dt, "zoh", name="plant")
     delay = ct.ss(
         np.zeros((2, 2)),
         np.eye(2),
@@ -186,23 +137,18 @@ def linear_model(
         )
     fd_out = "Fdp" if loop_breaks else "Fd"
     if ff:
-        c, _, M, K, p = op
-        kid = np.diag([ctl.axis[i].id_ff_gain if use_id else 0.0 for i in range(2)])
         parts.append(
             ct.ss(
                 [],
                 [],
                 [],
-                np.hstack([kid @ K, np.zeros((2, 2)), kid @ M]),
+                np.hstack([np.asarray(lin.id_position), np.asarray(lin.id_velocity), np.asarray(lin.id_acceleration)]),
                 dt,
                 inputs=["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"],
                 outputs=["Fff1", "Fff4"],
                 name="id_ff",
             )
         )
-        kflow = np.array([ctl.axis[i].flow_ff_gain if use_flow else 0.0 for i in range(2)])
-        gflow = kflow * np.array([flow_ff_scale(c, p, i) for i in range(2)])
-        gcomp = kflow * np.array([compressibility_ff_scale(c, p, op[1], i) for i in range(2)])
         # Ḟ_ff as the C++ code forms it: (F_ff[k] − F_ff[k−1]) / T
         parts.append(
             ct.ss(
@@ -221,7 +167,7 @@ def linear_model(
                 [],
                 [],
                 [],
-                np.hstack([np.diag(gflow), np.diag(gcomp)]),
+                np.hstack([np.diag(lin.flow_velocity), np.diag(lin.flow_force_rate)]),
                 dt,
                 inputs=["rd1", "rd4", "Fffdot1", "Fffdot4"],
                 outputs=["uff1", "uff4"],
@@ -230,31 +176,14 @@ def linear_model(
         )
 
     for i, a in enumerate(("1", "4")):
-        ax = ctl.axis[i]
-        pid = pid_statespace(ax.position, dt)
-        if ff:
-            pid = ct.ss(
-                pid.A,
-                pid.B,
-                pid.C,
-                pid.D,
-                dt,
-                inputs=[f"r{a}", f"s{a}", f"Fff{a}"],
-                outputs=[f"{fd_out}{a}"],
-                name=f"pid{a}",
-            )
-        else:
-            pid = ct.ss(
-                pid.A,
-                pid.B[:, :2],
-                pid.C,
-                pid.D[:, :2],
-                dt,
-                inputs=[f"r{a}", f"s{a}"],
-                outputs=[f"{fd_out}{a}"],
-                name=f"pid{a}",
-            )
-        kf = ax.force_gain_per_n
+        pl = lin.pid[i]
+        Bp, Cp, Dp = np.asarray(pl.B), np.asarray(pl.C).reshape(1, 3), np.asarray(pl.D).reshape(1, 3)
+        cols = [0, 1, 2] if ff else [0, 1]
+        ins = [f"r{a}", f"s{a}", f"Fff{a}"] if ff else [f"r{a}", f"s{a}"]
+        parts.append(
+            ct.ss(pl.A, Bp[:, cols], Cp, Dp[:, cols], dt, inputs=ins, outputs=[f"{fd_out}{a}"], name=f"pid{a}")
+        )
+        kf = float(lin.force_gain_per_n[i])
         if ff:
             force = ct.ss(
                 [],
@@ -270,7 +199,7 @@ def linear_model(
             force = ct.ss(
                 [], [], [], [[kf, -kf]], dt, inputs=[f"Fd{a}", f"Fm{a}"], outputs=[f"uc{a}"], name=f"force{a}"
             )
-        parts += [pid, force]
+        parts.append(force)
     inputs = ["r1", "r4", "rd1", "rd4", "rdd1", "rdd4"] if ff else ["r1", "r4"]
     if loop_breaks:
         inputs += ["d1", "d4", "dF1", "dF4"]

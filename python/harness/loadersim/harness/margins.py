@@ -19,7 +19,6 @@ from pathlib import Path
 import numpy as np
 
 from ..settings import Config
-from ..simulator import Simulator
 from .linear import linear_model
 
 __all__ = ["LoopMetrics", "loop_metrics", "write_margins_report"]
@@ -93,8 +92,8 @@ def metric_freqs(dt_s: float, n_freqs: int = 600) -> np.ndarray:
 def loop_metrics(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, n_freqs: int = 600) -> LoopMetrics:
     import control as ct
 
-    dt = Simulator(cfg).dt_s
     sys = linear_model(cfg, pose, payload, feedforward=False, loop_breaks=True)
+    dt = sys.dt
     w = metric_freqs(dt, n_freqs)
     names, outs = sys.input_labels, sys.output_labels
     resp = lambda o, i: ct.frequency_response(sys[outs.index(o), names.index(i)], w).complex.ravel()  # noqa: E731
@@ -103,36 +102,41 @@ def loop_metrics(cfg: Config, pose=(0.0, 0.0), payload: float = 1.0, n_freqs: in
     return figures(S, T, ct.poles(sys), dt)
 
 
-def write_margins_report(cfg: Config, out_dir) -> tuple[Path, str]:
+def write_margins_report(cfg: Config, out_dir, truths=None, poses=None, workers: int = 2) -> tuple[Path, str]:
     """Loop-break margins, Ms, peak |T| and ζ_min of the linear loop (feedback alone) over the grid's poses ×
-    payloads, to out_dir/margins.csv; returns the path and a one-line summary of the worst figures."""
+    truths (default `grid.truth_grid()`: the plant varied, the controller's model as described), to
+    out_dir/margins.csv; returns the path and a one-line summary of the worst figures. Computed with the matrix
+    form of the loop (fastloop; tests/python/test_tuning.py holds its figures equal to `loop_metrics`)."""
     import csv
 
-    from .grid import operating_poses
+    from .fastloop import AxisGainVector
+    from .tuning import build_points, evaluate
 
     path = Path(out_dir) / "margins.csv"
     breaks = ("valve1", "valve4", "position1", "position4")
+    gains = [AxisGainVector.from_config(cfg, a) for a in range(2)]
     rows = []
-    for name, r, p in operating_poses(cfg):
-        for pl in (0.8, 1.0, 1.2):
-            m = loop_metrics(cfg, (r, p), pl)
-            rows.append([name, pl, *m.pm_deg, *m.gm_db, *m.ms, m.peak_t, m.zeta_min, m.meets()])
+    for pm in build_points(cfg, truths, poses, workers):
+        m = evaluate(pm, gains).metrics
+        t = pm.truth
+        truth = [t.get("payload", 1.0), t.get("bulk_modulus", 1.0), t.get("valve_gain", 1.0)]
+        rows.append([pm.name, *truth, *m.pm_deg, *m.gm_db, *m.ms, m.peak_t, m.zeta_min, m.meets()])
     with open(path, "w", newline="") as f:
         w = csv.writer(f)
         w.writerow(
-            ["pose", "payload"]
+            ["pose", "payload", "bulk_modulus", "valve_gain"]
             + [f"pm_deg_{b}" for b in breaks]
             + [f"gm_db_{b}" for b in breaks]
             + [f"ms_{b}" for b in breaks]
-            + ["peak_t", "zeta_min", "meets_issue4_constraints"]
+            + ["peak_t", "zeta_min", "meets_constraints"]
         )
         w.writerows(rows)
-    pm = min(min(r[2:6]) for r in rows)
-    gm = min(min(r[6:10]) for r in rows)
-    ms = max(max(r[10:14]) for r in rows)
-    pt = max(r[14] for r in rows)
-    zt = min(r[15] for r in rows)
-    ok = sum(r[16] for r in rows)
+    pm = min(min(r[4:8]) for r in rows)
+    gm = min(min(r[8:12]) for r in rows)
+    ms = max(max(r[12:16]) for r in rows)
+    pt = max(r[16] for r in rows)
+    zt = min(r[17] for r in rows)
+    ok = sum(r[18] for r in rows)
     summary = (
         f"linear loop, worst over the grid: PM {pm:.1f}° (≥ 45), GM {gm:.1f} dB (≥ 6), Ms {ms:.2f} (≤ 1.7), "
         f"peak |T| {pt:.2f} (≤ 1.4), ζ_min {zt:.3f} (≥ 0.15); {ok}/{len(rows)} points meet all"

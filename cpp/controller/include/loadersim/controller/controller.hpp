@@ -1,6 +1,7 @@
 // Cascaded servo controller, one fixed step per sample (rate `rate_hz`), per actuator i:
 //
-//   F_ff[k]  = k_id·F_id,i(s_ref, ṡ_ref, s̈_ref)                 inverse-dynamics feed-forward (3.7)
+//   F_ff[k]  = k_id·F_id,i(s_ref, ṡ_ref, s̈_ref)                 inverse-dynamics feed-forward (3.7), read from
+//                                                               the model's DynamicsMap
 //   F_d[k]   = clamp(PID(s_ref,i − s_meas,i; ff = F_ff), −F_pull,max, F_push,max)      outer loop, pid.hpp
 //   F_m[k]   = A1·p1,meas − A2·p2,meas                           measured actuator force
 //   u_ff[k]  = k_flow·[(A1² + A2²)·ṡ_ref,i / (Kv·(A1·√d1 + A2·√d2))          flow feed-forward: both lands move
@@ -13,12 +14,14 @@
 // the PID one sample later as an external saturation (it may then only shrink its integral).
 // The command computed at sample k is applied by the plant from sample k + 1 (one-sample computation delay,
 // modelled by the simulator). docs/controller.md writes these equations out for the python-control harness.
+// Every constant above (A1, A2, Kv, PS, PT, βe, V1, V2, the mechanism in F_id and the stall forces) is the
+// ServoModel's, never the plant's: the controller sees only its model, the sensors and its valve commands.
 #pragma once
 
 #include <array>
 
 #include "loadersim/controller/pid.hpp"
-#include "loadersim/plant/plant.hpp"
+#include "loadersim/controller/servo_model.hpp"
 
 namespace loadersim {
 
@@ -72,19 +75,20 @@ struct ControllerState {
 class Controller {
  public:
   Controller();
-  /// Validates gains against the plant; not real-time safe. Errors name the field ("controller.…").
-  ConfigError configure(const Plant& plant, const ControllerParams& params);
+  /// Validates the gains and adopts them with the model they act on; not real-time safe. Errors name the field
+  /// ("controller.…").
+  ConfigError configure(const ServoModel& model, const ControllerParams& params);
   const ControllerParams& params() const noexcept { return params_; }
-  const Plant& plant() const noexcept { return plant_; }
+  const ServoModel& model() const noexcept { return model_; }
   double dt_s() const noexcept { return 1.0 / params_.rate_hz; }
   /// Changes the gains while running, without a bump in the force demand: the PIDs' integrals absorb the
   /// change (pid_retune). Not real-time safe (validates); on error nothing changes.
   ConfigError retune(const ControllerParams& params, ControllerState& state);
-  /// The outer-loop gains with the force limits this plant allows.
+  /// The outer-loop gains with the force limits the model's stall forces allow.
   const std::array<PidGains, 2>& position_gains() const noexcept { return pid_gains_; }
 
  private:
-  Plant plant_;
+  ServoModel model_;
   ControllerParams params_;
   std::array<PidGains, 2> pid_gains_;
 };

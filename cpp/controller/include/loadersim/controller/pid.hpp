@@ -16,6 +16,7 @@
 // state untouched and returns the previous output with `ok = false`.
 #pragma once
 
+#include <Eigen/Core>
 #include <algorithm>
 #include <cmath>
 
@@ -105,6 +106,31 @@ inline bool pid_retune(const PidGains& old_gains, const PidGains& new_gains, Pid
   s.integral += (old_gains.kp - new_gains.kp) * last_error + a * s.derivative - a_new * d_new;
   s.derivative = d_new;
   return true;
+}
+
+/// The PID's update in its unsaturated range as a discrete state space, the form the python-control harness
+/// uses (python/harness/loadersim/harness/pid_model.py):
+///   state z = [I, D[k−1], y[k−1]], inputs w = (r, y, ff), output v;  z[k+1] = A·z[k] + B·w[k], v = C·z + D·w,
+/// with a = τ/(τ + T), c = Kd/(τ + T):
+///   A = [[1, 0, 0], [0, a, c], [0, 0, 0]],  B = [[Ki·T, −Ki·T, 0], [0, −c, 0], [0, 1, 0]],
+///   C = [1, a, c],  D = [Kp, −Kp − c, 1].
+/// The saturation, the directional integrator clamp and the back-calculation term act only when the output
+/// clips; the linear form is the update whenever it does not. Real-time safe.
+struct PidLinear {
+  Eigen::Matrix3d A = Eigen::Matrix3d::Zero();
+  Eigen::Matrix3d B = Eigen::Matrix3d::Zero();
+  Eigen::RowVector3d C = Eigen::RowVector3d::Zero();
+  Eigen::RowVector3d D = Eigen::RowVector3d::Zero();
+};
+
+inline PidLinear pid_linear(const PidGains& g, double dt_s) noexcept {
+  const double a = g.tau_s / (g.tau_s + dt_s), c = g.kd / (g.tau_s + dt_s), kit = g.ki * dt_s;
+  PidLinear l;
+  l.A << 1.0, 0.0, 0.0, 0.0, a, c, 0.0, 0.0, 0.0;
+  l.B << kit, -kit, 0.0, 0.0, -c, 0.0, 0.0, 1.0, 0.0;
+  l.C << 1.0, a, c;
+  l.D << g.kp, -g.kp - c, 1.0;
+  return l;
 }
 
 }  // namespace loadersim

@@ -18,51 +18,11 @@
 #include <array>
 #include <cstdint>
 
+#include "loadersim/hydraulics/params.hpp"
+#include "loadersim/kinematics/dynamics_map.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
 
 namespace loadersim {
-
-struct ValveParams {
-  double rated_flow_m3ps = 60.0 / 60000.0;  // QN per metering land at rated_drop_pa (60 l/min)
-  double rated_drop_pa = 35e5;              // ΔpN per land (servo-valve rating: 70 bar total)
-  double bandwidth_hz = 250.0;              // frequency of −90° phase (= natural frequency of the 2nd order)
-  double damping = 0.7;                     // ζv
-  double lap = 0.0;                         // overlap, fraction of full opening (> 0 overlap, < 0 underlap)
-  double null_leakage_m3ps_pa = 1e-12;      // Kc0: laminar P→chamber and chamber→T at null, per chamber
-  double laminar_drop_pa = 1e5;             // Δp below which the orifice law turns laminar
-};
-
-struct CylinderParams {
-  double bore_m = 0.050;
-  double rod_m = 0.028;
-  double dead_volume_cap_m3 = 0.05e-3;      // cap side at full retraction, with the line to the valve
-  double dead_volume_rod_m3 = 0.05e-3;      // rod side at full extension, with the line
-  double internal_leakage_m3ps_pa = 1e-13;  // C_il across the piston
-  double viscous_nspm = 1500.0;             // b
-  double coulomb_n = 150.0;                 // F_C
-  double static_n = 200.0;                  // F_S (Stribeck peak at rest)
-  double stribeck_velocity_mps = 0.005;     // v_S
-  double friction_smoothing_mps = 1e-3;     // ε of tanh(v/ε)
-  double end_stop_stiffness_npm = 2e7;      // past either stroke end
-  double end_stop_damping_nspm = 2e4;
-  double cushion_length_m = 0.010;          // cushioning zone inside each stroke end
-  double cushion_damping_nspm = 2e4;        // at the stroke end, fading to 0 at cushion_length_m
-};
-
-struct SupplyParams {
-  double supply_pressure_pa = 210e5;
-  double tank_pressure_pa = 2e5;
-  double relief_pressure_pa = 231e5;        // per-chamber relief to tank (1.1·PS)
-  double relief_gain_m3ps_pa = 1e-9;        // K_rv
-  double vapour_pressure_pa = 0.05e5;       // cavitation floor (absolute)
-  double bulk_modulus_pa = 1.0e9;           // βe, effective
-};
-
-struct HydraulicParams {
-  std::array<ValveParams, 2> valve;
-  std::array<CylinderParams, 2> cylinder;
-  SupplyParams supply;
-};
 
 /// State (12): lengths s (2), rates ṡ (2), chamber pressures (4: p1 cap, p1 rod, p4 cap, p4 rod), spool
 /// positions xv (2, normalised) and spool rates (2, 1/s).
@@ -103,6 +63,16 @@ struct PlantData {
     Eigen::Matrix<double, 12, 1> x_dot = Eigen::Matrix<double, 12, 1>::Zero();
     Vector2 force = Vector2::Zero();
   } cache;
+  // The spool's exact transition matrices for the sub-step h in use (half and whole), per axis: recomputed only
+  // when h changes (Integrator::kRk3ExactSpool).
+  struct SpoolCache {
+    double h = 0.0;
+    Matrix2 half[2] = {Matrix2::Identity(), Matrix2::Identity()};           // over h/2
+    Matrix2 three_quarters[2] = {Matrix2::Identity(), Matrix2::Identity()}; // over 3h/4
+    Matrix2 full[2] = {Matrix2::Identity(), Matrix2::Identity()};           // over h
+  } spool;
+  double step_error = 0.0;          // Integrator::kRk3ExactSpool: the last step's error estimate over its tolerance
+  std::uint64_t retried_steps = 0;  // steps taken again with more sub-steps (counted, never silent)
   Status status = Status::kOk;
 };
 
@@ -114,6 +84,8 @@ class Plant {
   ConfigError configure(const Mechanism& mechanism, const HydraulicParams& params);
 
   const Mechanism& mechanism() const noexcept { return mechanism_; }
+  /// The mechanism's dynamics tabulated (kinematics/dynamics_map.hpp): what step() holds per sample.
+  const DynamicsMap& dynamics_map() const noexcept { return map_; }
   const HydraulicParams& params() const noexcept { return params_; }
   const Vector2& area_cap_m2() const noexcept { return a1_; }
   const Vector2& area_rod_m2() const noexcept { return a2_; }
@@ -127,7 +99,7 @@ class Plant {
   };
   const AxisConstants& axis_constants(int i) const noexcept { return axis_[i]; }
 
-  /// Chamber volumes (cap, rod) of actuator i at length s, m³ (bounded below by half the dead volume).
+  /// Chamber volumes (cap, rod) of actuator i at length s, m³ (hydraulics::chamber_volumes_m3).
   Eigen::Vector2d volumes(int i, double s) const noexcept;
 
   /// Hydraulic natural frequency of actuator i at length s on mass m: ωh² = βe/m·(A1²/V1 + A2²/V2), rad/s.
@@ -140,6 +112,7 @@ class Plant {
 
  private:
   Mechanism mechanism_;
+  DynamicsMap map_;
   HydraulicParams params_;
   Vector2 a1_, a2_, stroke_, s_retracted_, kv_;
   std::array<AxisConstants, 2> axis_{};
@@ -152,15 +125,25 @@ Status derivatives(const Plant& plant, PlantData& data, const PlantState& x, con
 /// How often the mechanism's mass matrix and bias forces are evaluated inside step().
 enum class MechanismUpdate : std::uint8_t {
   kEveryStage = 0,  // at every RK4 stage: the full coupled model (reference; 4 evaluations per sub-step)
-  kEveryStep = 1,   // once per step, held over its sub-steps (M and bias change < 0.1 % in 0.5 ms);
-                    // the hydraulic states are still sub-stepped. The simulator's default.
+  kEveryStep = 1,   // once per step, held over its sub-steps (M and bias change < 0.1 % in 0.5 ms), read from
+                    // the DynamicsMap; the hydraulic states are still sub-stepped. The simulator's default.
 };
 
-/// Advance the state by dt_s with at least `substeps` RK4 steps — more where the pressure states are stiff
+/// How step() integrates.
+enum class Integrator : std::uint8_t {
+  kRk4 = 0,                 // classical RK4 on every state: the reference (four evaluations per sub-step)
+  kRk3ExactSpool = 1,  // the spool's linear second-order law solved exactly over each sub-step (its command is
+                       // held, as the controller's zero-order hold does), every other state by Ralston's
+                       // third-order Runge–Kutta rule (three evaluations per sub-step, one fewer than RK4). With
+                       // the spool, the stiffest state of normal running, out of the explicit scheme, what
+                       // remains is the oil-spring modes (ω·h ≈ 0.1 at 2 kHz). The simulator's default.
+};
+
+/// Advance the state by dt_s with at least `substeps` sub-steps — more where the pressure states are stiff
 /// (a wide-open land near zero drop, an open relief valve), so that λ·h ≤ 2 (at most 64); pressures are
 /// clamped to [p_vap, ∞) after each sub-step (cavitation). Fills `data` at the end state (its `mech` only with
 /// kEveryStage). Real-time safe.
 Status step(const Plant& plant, PlantData& data, PlantState& x, const PlantInputs& in, double dt_s, int substeps,
-            MechanismUpdate update = MechanismUpdate::kEveryStage) noexcept;
+            MechanismUpdate update = MechanismUpdate::kEveryStage, Integrator integrator = Integrator::kRk4) noexcept;
 
 }  // namespace loadersim

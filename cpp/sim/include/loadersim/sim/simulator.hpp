@@ -1,11 +1,17 @@
 // Fixed-step closed-loop simulation: sensors → controller → (one-sample delay) → plant, everything logged per
 // controller sample into buffers the caller owns. Deterministic: the sensor noise comes from a seeded
 // generator, so two runs with the same inputs are bit-identical.
+//
+// The Simulator owns the true Plant and the Supervisor (with its Controller and ServoModel) side by side. They
+// share nothing: the controller acts on the plant only through the sensor model and the valve commands, and
+// its model may differ from the plant by the [truth] factors (plant/truth.hpp).
 #pragma once
 
 #include <cstdint>
 
 #include "loadersim/controller/supervisor.hpp"
+#include "loadersim/plant/plant.hpp"
+#include "loadersim/plant/truth.hpp"
 
 namespace loadersim {
 
@@ -21,6 +27,7 @@ struct SensorParams {
 struct SimulationParams {
   int plant_substeps = 1;   // RK4 sub-steps per controller sample, at least (more where stiff: plant.hpp)
   MechanismUpdate mechanism_update = MechanismUpdate::kEveryStep;  // see plant.hpp; kEveryStage = reference
+  Integrator integrator = Integrator::kRk3ExactSpool;         // see plant.hpp; kRk4 = reference
   std::uint64_t seed = 1;   // sensor noise
 };
 
@@ -31,6 +38,7 @@ struct SimulationLog {
   double* s_measured = nullptr;   // (N, 2), m
   double* force = nullptr;        // (N, 2) A1·p1 − A2·p2, N
   double* force_demand = nullptr; // (N, 2), N
+  double* force_ff = nullptr;     // (N, 2) the controller's inverse-dynamics feed-forward k_id·F_id, N
   double* valve = nullptr;        // (N, 2) commands applied, −1..1
   double* pressure = nullptr;     // (N, 4) chamber pressures, Pa
   double* supply_power = nullptr; // (N) W
@@ -60,17 +68,36 @@ struct SimulationSummary {
   int failed_at = -1;   // sample of a non-ok status, or −1
 };
 
+/// Everything a run is configured from: the rig as described (what the controller's model is built from), the
+/// factors by which the true plant differs from it, and the controller, sensor, supervisor and simulation
+/// settings. The TOML file's sections map onto these one to one.
+struct SystemParams {
+  MechanismParams mechanism = MechanismParams::defaults();
+  HydraulicParams hydraulics;
+  PlantTruth truth;
+  ControllerParams controller = ControllerParams::defaults();
+  SensorParams sensors;
+  SupervisorParams supervisor;
+  SimulationParams simulation;
+};
+
 class Simulator {
  public:
   Simulator();
-  ConfigError configure(const Controller& controller, const SensorParams& sensors, const SimulationParams& sim,
-                        const SupervisorParams& supervisor = SupervisorParams{});
+  /// Adopts a plant (the truth) and a controller (with its own model); validates the rest. Not real-time.
+  ConfigError configure(const Plant& plant, const Controller& controller, const SensorParams& sensors,
+                        const SimulationParams& sim, const SupervisorParams& supervisor = SupervisorParams{});
+  /// Builds both sides from one description: the ServoModel and the Controller from the nominal mechanism and
+  /// hydraulics, the Plant from the same scaled by `truth`. Errors name the TOML field ("truth.payload", …).
+  ConfigError configure(const SystemParams& params);
+  const Plant& plant() const noexcept { return plant_; }
   const Controller& controller() const noexcept { return supervisor_.controller(); }
   const Supervisor& supervisor() const noexcept { return supervisor_; }
   const SensorParams& sensors() const noexcept { return sensors_; }
   const SimulationParams& params() const noexcept { return sim_; }
 
  private:
+  Plant plant_;
   Supervisor supervisor_;
   SensorParams sensors_;
   SimulationParams sim_;
