@@ -8,6 +8,7 @@ Measured, never asserted in a test: the issue's budget is the whole `loadersim d
 from __future__ import annotations
 
 import argparse
+import os
 import statistics
 import time
 
@@ -25,20 +26,25 @@ def main() -> None:
     sim = loadersim.Simulator(cfg)
     p = loadersim.plan(ride, 8.0, cfg)
     stages = {
-        "synthetic ride, 120 s at 1 kHz": lambda: loadersim.ride.synthetic(),
+        "synthetic ride, cab preset, 120 s at 1 kHz": lambda: loadersim.ride.synthetic(),
+        "synthetic ride, body preset": lambda: loadersim.ride.synthetic(preset="body"),
         "plan, 121 s at 2 kHz (both layers)": lambda: loadersim.plan(ride, 8.0, cfg),
         "closed loop, 121 s at 2 kHz": lambda: sim.run(p.t, p.reference.s, p.reference.s_dot, p.reference.s_ddot),
         "study, 15 cut-offs + none": lambda: loadersim.study(ride, cfg=cfg),
         "whole job (no report)": lambda: run_job(ride, cfg, 8.0, progress=False),
     }
-    print(f"{'stage':<40}{'median s':>10}{'min s':>9}")
+    print(f"{'stage':<44}{'median s':>10}{'min s':>9}")
+    medians = {}
     for name, fn in stages.items():
         times = []
         for _ in range(args.repeat):
             t0 = time.perf_counter()
             fn()
             times.append(time.perf_counter() - t0)
-        print(f"{name:<40}{statistics.median(times):>10.3f}{min(times):>9.3f}")
+        medians[name] = statistics.median(times)
+        print(f"{name:<44}{medians[name]:>10.3f}{min(times):>9.3f}")
+    ratio = medians["study, 15 cut-offs + none"] / medians["plan, 121 s at 2 kHz (both layers)"]
+    print(f"the study takes {ratio:.1f} × one plan() (16 plans on {os.cpu_count()} cores)")
 
 
 if __name__ == "__main__":

@@ -1,4 +1,5 @@
-"""The synthetic ride's calibration against the paper's measured ride (§4), as tabled in docs/ride-model.md.
+"""The body-only ride's calibration (preset "body") against the paper's measured ride (§4), as it was tabled in
+docs/ride-model.md before the cab layer; the cab preset's calibration is scripts/cab_calibration.py.
 
 Prints: the default drive's figures beside the paper's; their spread over seeds 0..N−1 (the default seed is the
 one closest to the medians); the terrain variants that also reach the angle ranges, with what they cost in tyre
@@ -13,7 +14,7 @@ from pathlib import Path
 import numpy as np
 
 from loadersim.ride import PAPER_RIDE, synthetic
-from loadersim.ride.synthetic import DEFAULT_SEED, RideModel, RideModelParams
+from loadersim.ride.synthetic import BODY_PRESET_PARAMS, DEFAULT_SEEDS, RideModel
 
 KEYS = list(PAPER_RIDE)
 # Terrains that also reach the paper's two angle ranges (ensemble medians), from the steepest spectrum to plain w = 2.
@@ -34,7 +35,7 @@ def figures(ride) -> list[float]:
 
 
 def ensemble(n_seeds: int, rate_hz: float = 250.0, **kw) -> np.ndarray:
-    return np.array([figures(synthetic(120.0, seed, rate_hz=rate_hz, **kw)) for seed in range(n_seeds)])
+    return np.array([figures(synthetic(120.0, seed, preset="body", rate_hz=rate_hz, **kw)) for seed in range(n_seeds)])
 
 
 def main() -> None:
@@ -43,7 +44,7 @@ def main() -> None:
     ap.add_argument("--out", type=Path, help="folder for the spectra and time-history PNGs")
     args = ap.parse_args()
 
-    ride = synthetic()
+    ride = synthetic(preset="body")
     s = ride.summary()
     print(f"default drive: {ride.source}\n")
     print(f"{'figure':<24}{'model':>9}{'paper':>9}{'model/paper':>13}")
@@ -59,7 +60,7 @@ def main() -> None:
             f"{k:<24}{np.median(e[:, j]):>9.3f}   [{np.percentile(e[:, j], 10):.3f}, {np.percentile(e[:, j], 90):.3f}]"
         )
     ok = np.all(np.abs(e[:, 2:4] / [PAPER_RIDE["roll_range_deg"], PAPER_RIDE["pitch_range_deg"]] - 1) <= 0.1, axis=1)
-    print(f"seeds with both ranges within ±10 %: {ok.mean():.0%}; default seed {DEFAULT_SEED}")
+    print(f"seeds with both ranges within ±10 %: {ok.mean():.0%}; default seed {DEFAULT_SEEDS['body']}")
 
     print("\nterrains that reach the ranges (24 seeds each, medians):")
     print(f"{'':<50}{'roll°':>7}{'pitch°':>7}{'ωx':>7}{'ωy':>7}{'ax':>7}{'ay':>7}{'lift %':>8}")
@@ -67,7 +68,7 @@ def main() -> None:
         m = np.median(ensemble(24, **kw), axis=0)
         print(f"{name:<50}{m[2]:>7.2f}{m[3]:>7.2f}{m[0]:>7.3f}{m[1]:>7.3f}{m[4]:>7.2f}{m[5]:>7.2f}{m[6]:>8.2f}")
 
-    p = RideModelParams()
+    p = BODY_PRESET_PARAMS
     r = np.asarray(p.imu_point_m) - np.asarray(p.cog_m)
     w, al = ride.omega, ride.angular_acceleration()
     up = np.column_stack(

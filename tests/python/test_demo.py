@@ -95,3 +95,16 @@ def test_demo_takes_the_cut_off_from_the_configuration_unless_given(tmp_path):
     assert json.loads((tmp_path / "a" / "summary.json").read_text())["meta"]["f_gr_hz"] == 3.0
     assert main([*base, "--fgr", "0", "--out", str(tmp_path / "b")]) == 0  # 0: no low-pass
     assert json.loads((tmp_path / "b" / "summary.json").read_text())["meta"]["f_gr_hz"] is None
+
+
+def test_demo_selects_the_ride_preset(tmp_path):
+    # --ride-preset cab (default): the cab on its mounts; body: the loader's body alone.
+    base = ["demo", "--duration", "3", "--seed", "2", "--quiet"]
+    assert main([*base, "--out", str(tmp_path / "cab")]) == 0
+    assert main([*base, "--ride-preset", "body", "--out", str(tmp_path / "body")]) == 0
+    cab = json.loads((tmp_path / "cab" / "summary.json").read_text())["ride"]
+    body = json.loads((tmp_path / "body" / "summary.json").read_text())["ride"]
+    assert cab["source"].startswith("synthetic(seed=2") and body["source"].startswith("synthetic(body, seed=2")
+    assert cab["max_abs_omega_x_radps"] != body["max_abs_omega_x_radps"]
+    with pytest.raises(SystemExit):
+        main([*base, "--ride-preset", "cabin", "--out", str(tmp_path / "x")])

@@ -95,3 +95,27 @@ def test_a_park_during_the_ride_is_reported_and_tracking_is_taken_before_it():
     # the supervisor judges the measured length, 2 µm noise)
     assert max(f["tracking_max_mm"]) <= 0.08 + 0.005
     assert summary_table(job).splitlines()[1].startswith("!! the supervisor left ENGAGED at t = ")
+
+
+def test_the_reports_thinned_traces_keep_every_peak():
+    # report._trace draws a long time history as each bin's minimum and maximum, in time order: the drawn trace
+    # holds exactly every bin's extremes, keeps time monotonic, and leaves short traces alone.
+    from loadersim.report import _trace
+
+    rng = np.random.default_rng(3)
+    t = np.arange(241_001) / 2000.0
+    y = np.sin(2 * np.pi * 12.0 * t) * (1 + 0.3 * rng.standard_normal(t.size))
+    bins = 2000
+    tt, yy = _trace(t, y, bins=bins)
+    k = t.size // bins
+    tail = t.size - k * bins
+    assert tt.size == 2 * bins + tail
+    assert np.all(np.diff(tt) >= 0)
+    assert yy.max() == y.max() and yy.min() == y.min()
+    pairs = yy[: 2 * bins].reshape(bins, 2)
+    binned = y[: k * bins].reshape(bins, k)
+    assert np.array_equal(pairs.min(axis=1), binned.min(axis=1))
+    assert np.array_equal(pairs.max(axis=1), binned.max(axis=1))
+    assert np.array_equal(yy[2 * bins :], y[k * bins :])
+    short_t, short_y = _trace(t[:5000], y[:5000], bins=bins)
+    assert np.array_equal(short_t, t[:5000]) and np.array_equal(short_y, y[:5000])

@@ -11,6 +11,7 @@ from scipy import signal, special
 
 from loadersim.ride import synthetic
 from loadersim.ride.synthetic import (
+    BODY_PRESET_PARAMS,
     DEFAULT_SEED,
     G_MPS2,
     ISO8608_GD_N0_M3,
@@ -72,19 +73,22 @@ def test_the_default_drive_keeps_its_tyres_on_the_ground_and_a_rough_fast_one_wa
 
 
 # ---- spectrum ------------------------------------------------------------------------------------------------------
-def test_the_rates_power_lies_below_8_hz(default_ride):
-    # Paper §4 (Figs. 4–5): the important range reaches 8 Hz. In the model the body modes are below 3 Hz and the
-    # terrain stops at n_max·v = 4.2 Hz; above, only the lug lines remain, filtered by the body. 99 % (not 90 %):
-    # at 90 % the check would pass even with a rate spectrum ten times too rich above 8 Hz.
-    f, p = signal.welch(default_ride.omega[:, :2], fs=default_ride.rate_hz, nperseg=16384, axis=0)
+def test_the_body_rides_rate_power_lies_below_8_hz():
+    # The body on its tyres alone (preset "body", the point contact and the band cut at n_max·v = 4.2 Hz): its modes
+    # are below 3 Hz, and above only the lug lines remain, filtered by the body. 99 % (not 90 %): at 90 % the check
+    # would pass even with a rate spectrum ten times too rich above 8 Hz. The cab on its mounts is what brings the
+    # paper's content up to 8 Hz and beyond (test_ride_cab.py).
+    ride = synthetic(preset="body")
+    f, p = signal.welch(ride.omega[:, :2], fs=ride.rate_hz, nperseg=16384, axis=0)
     below = p[f <= 8.0].sum(axis=0) / p.sum(axis=0)
     assert np.all(below >= 0.99), below
 
 
 @pytest.mark.parametrize("speed_mps", [1.5, 2.5])
 def test_the_lug_line_sits_at_speed_over_lug_pitch(speed_mps):
-    ride = synthetic(40.0, 3, speed_mps=speed_mps, rate_hz=500.0)
-    p = RideModelParams()
+    # the body's own rates (preset "body": above its terrain band only the lugs excite it)
+    ride = synthetic(40.0, 3, speed_mps=speed_mps, rate_hz=500.0, preset="body")
+    p = BODY_PRESET_PARAMS
     f_lug = speed_mps / p.lug_pitch_m
     assert ride.meta["lug_frequency_hz"] == pytest.approx(f_lug)
     f, psd = signal.welch(ride.omega[:, 1], fs=ride.rate_hz, nperseg=8192)
@@ -183,15 +187,19 @@ def test_omega_integrates_to_the_returned_attitude(default_ride):
     assert np.max(np.abs(pitch_e + pitch[0] - pitch)) < 2e-3
 
 
-def test_specific_force_is_that_of_one_rigid_body():
-    # The ride at P1 carried to the cab point by the rigid-body rule (Ride.accel_at) is the ride computed there.
+@pytest.mark.parametrize("preset", ["cab", "body"])
+def test_specific_force_is_that_of_one_rigid_body(preset):
+    # The ride at P1 carried to the cab point by the rigid-body rule (Ride.accel_at) is the ride computed there: P1
+    # and the cab point are points of one rigid body, the cab (preset "cab") or the loader's body ("body").
     p = RideModelParams()
-    at_p1 = synthetic(30.0, 7)
-    at_cab = synthetic(30.0, 7, imu_point_m=p.cab_point_m)
+    at_p1 = synthetic(30.0, 7, preset=preset)
+    at_cab = synthetic(30.0, 7, imu_point_m=p.cab_point_m, preset=preset)
     assert np.array_equal(at_p1.omega, at_cab.omega)
     err = at_p1.accel_at(p.cab_point_m)[5:-5] - at_cab.accel[5:-5]
     assert np.max(np.abs(err)) < 0.01 * np.max(np.abs(at_cab.accel[:, :2]))
-    assert np.max(np.abs(at_cab.accel[:, :2])) > 1.5 * np.max(np.abs(at_p1.accel[:, :2]))  # higher: more lever
+    assert np.max(np.abs(at_cab.accel[:, :2] - at_p1.accel[:, :2])) > 0.1  # the two points do differ
+    if preset == "body":  # the body turns about its mass centre: the higher point has more lever
+        assert np.max(np.abs(at_cab.accel[:, :2])) > 1.5 * np.max(np.abs(at_p1.accel[:, :2]))
 
 
 def test_slow_specific_force_is_the_tilted_gravity(default_ride):
@@ -228,7 +236,7 @@ def test_a_120_s_drive_runs_well_under_5_s():
 
 
 def test_the_rear_wheels_follow_the_front_ones_a_wheelbase_later():
-    p = RideModelParams(lug_amplitude_m=0.0)
+    p = RideModelParams(lug_amplitude_m=0.0, tyre_enveloping=False)  # point contact: the very same heights
     t = np.linspace(0.0, 20.0, 4001)
     delay = p.wheelbase_m / p.speed_mps
     u, du = ground_under_tyres(np.concatenate([t, t + delay]), p, seed=2)

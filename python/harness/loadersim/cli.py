@@ -100,7 +100,9 @@ def cmd_demo(args: argparse.Namespace) -> int:
             ride = ride.resample(ride.rate_hz, duration_s=args.duration)
         seed = None
     else:
-        kw = {} if args.seed is None else {"seed": args.seed}
+        kw = {"preset": args.ride_preset}
+        if args.seed is not None:
+            kw["seed"] = args.seed
         if args.terrain:
             kw["terrain_class"] = args.terrain
         if args.speed is not None:
@@ -232,6 +234,12 @@ def build_parser() -> argparse.ArgumentParser:
         "--fgr", type=float, help="low-pass limit f_gr, Hz (0: none; default: the config's plan.f_gr_hz, 8)"
     )
     demo.add_argument("--duration", type=float, help="seconds of ride (synthetic default 120; a log is cut)")
+    demo.add_argument(
+        "--ride-preset",
+        choices=("cab", "body"),
+        default="cab",
+        help="synthetic ride: the cab on its mounts (cab, default) or the loader's body alone (body)",
+    )
     demo.add_argument("--seed", type=int, help="seed of the synthetic ride (default: the calibrated drive's)")
     demo.add_argument("--terrain", help="ISO 8608 class A..H of the synthetic ride (default: the calibrated drive's)")
     demo.add_argument("--speed", type=float, help="driving speed of the synthetic ride, m/s (default 1.5)")

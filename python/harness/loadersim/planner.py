@@ -59,8 +59,8 @@ class Reference:
     force: np.ndarray  # (N, 2) drive forces (3.7) for this motion, N
     s_requested: np.ndarray  # (N, 2) what the governor was asked for (after washout, scaling, workspace clamp), m
     power: np.ndarray  # (N, 2) F_i·ṡ_i, W
-    roll: np.ndarray  # (N,) rad, forward problem of s
-    pitch: np.ndarray  # (N,) rad
+    roll: np.ndarray | None  # (N,) rad, forward problem of s (None inside the study, which does not use it)
+    pitch: np.ndarray | None  # (N,) rad
     acted: np.ndarray  # (N, 2) governor masks per sample: 0 passed through; else 16 | 1 position, 2 velocity,
     #                     4 acceleration, 8 jump (cpp/controller/governor.hpp)
     limits: dict  # the planner's limits: s_min_m, s_max_m, v_max_mps, a_max_mps2 (2 each)
@@ -174,8 +174,16 @@ def governor_limits(cfg: Config, mech: Mechanism | None = None) -> dict:
 
 
 def _reference(
-    mech: Mechanism, lim: dict, settings: PlanSettings, roll: np.ndarray, pitch: np.ndarray, dt: float
+    mech: Mechanism,
+    lim: dict,
+    settings: PlanSettings,
+    roll: np.ndarray,
+    pitch: np.ndarray,
+    dt: float,
+    attitude: bool = True,
 ) -> Reference:
+    """The limited reference from the paper layer's roll and pitch; `attitude` False leaves its own roll and pitch
+    (the forward problem of the governed lengths) out, as the study does, which does not use them."""
     from scipy import signal
 
     events: dict = {}
@@ -217,7 +225,7 @@ def _reference(
     events["washout_hz"] = settings.washout_hz
     events["scale"] = [settings.roll_scale, settings.pitch_scale]
     force = mech.inverse_dynamics(s, v, a)
-    pose = mech.forward(s)
+    pose = mech.forward(s) if attitude else None
     return Reference(
         s=s,
         s_dot=v,
@@ -225,12 +233,86 @@ def _reference(
         force=force,
         s_requested=s_d,
         power=force * v,
-        roll=pose.roll,
-        pitch=pose.pitch,
+        roll=pose.roll if attitude else None,
+        pitch=pose.pitch if attitude else None,
         acted=acted,
         limits={k: np.asarray(v).tolist() for k, v in lim.items()},
         events=events,
     )
+
+
+@dataclass
+class _Prepared:
+    """What a plan needs that does not depend on f_gr: computed once per ride (and once per study)."""
+
+    cfg: Config
+    mech: Mechanism
+    rate: float
+    dt: float
+    t: np.ndarray  # (N,) s, lead-in included
+    on_grid: Ride
+    w_loader: np.ndarray  # (N, 2) the ride's ω_x, ω_y on the plan's time base, zero in the lead-in
+    w_drift_free: np.ndarray  # (N, 2) after the drift removal
+    limits: dict
+
+
+def _prepare(ride: Ride, cfg: Config, rate_hz: float | None, limits: dict | None) -> _Prepared:
+    from scipy import signal
+
+    settings = cfg.plan
+    settings.validate()
+    if not isinstance(ride, Ride):
+        raise TypeError(f"ride must be a loadersim.ride.Ride, got {type(ride).__name__}")
+    rate = float(cfg.controller.rate_hz if rate_hz is None else rate_hz)
+    mech = Mechanism(cfg.mechanism, source=cfg.source)
+    dt = 1.0 / rate
+    on_grid = ride.resample(rate)
+    n_lead = round(settings.lead_in_s * rate)
+    n = n_lead + on_grid.n
+    t = (np.arange(n) - n_lead) * dt  # the ride starts at t = 0
+    w_loader = np.zeros((n, 2))
+    w_loader[n_lead:] = on_grid.omega[:, :2]
+    hp = signal.butter(1, settings.drift_hz, "highpass", fs=rate, output="sos")
+    w = _filter(hp, w_loader, settings.zero_phase)
+    lim = governor_limits(cfg, mech) if limits is None else limits
+    return _Prepared(cfg, mech, rate, dt, t, on_grid, w_loader, w, lim)
+
+
+def _check_f_gr(f_gr_hz, rate: float) -> float | None:
+    if f_gr_hz is None:
+        return None
+    f_gr_hz = float(f_gr_hz)
+    if not (np.isfinite(f_gr_hz) and 0 < f_gr_hz < 0.45 * rate):
+        raise ValueError(f"f_gr_hz must be in (0, {0.45 * rate:g}) Hz at the plan rate {rate:g} Hz, got {f_gr_hz}")
+    return f_gr_hz
+
+
+def _paper_layer(pre: _Prepared, f_gr_hz: float | None, source: str):
+    """The paper's kinematic layer at one cut-off: filtered rates, s, ṡ, s̈, forces; raises where it leaves the
+    reachable set."""
+    from scipy import signal
+
+    settings = pre.cfg.plan
+    w = pre.w_drift_free
+    if f_gr_hz is not None:
+        lp = signal.butter(settings.filter_order, f_gr_hz, fs=pre.rate, output="sos")
+        w = _filter(lp, w, settings.zero_phase)
+    try:
+        s, s_dot = pre.mech._model.integrate_inverse_velocity(
+            pre.mech.neutral_lengths(), np.ascontiguousarray(w), pre.dt, "platform"
+        )
+    except ValueError as e:
+        if not str(e).startswith("sample "):
+            raise
+        k = int(str(e).split()[1])
+        raise ValueError(
+            f"{source}: the paper's kinematic plan leaves the reachable set at t = {pre.t[k]:.3f} s ({e}); the "
+            f"ride tilts further than the platform can: scale it or raise drift_hz"
+        ) from None
+    s_ddot = _gradient(s_dot, pre.dt)
+    force = pre.mech.inverse_dynamics(s, s_dot, s_ddot)
+    pose = pre.mech.forward(s)
+    return w, s, s_dot, s_ddot, force, pose
 
 
 def plan(
@@ -246,53 +328,23 @@ def plan(
     `rate_hz` is given; `limits` are governor_limits(cfg), computed when not given. Raises ValueError if the
     paper's layer leaves the mechanism's reachable set (the ride tilts further than the platform can; its
     reference layer is limited, the paper's is not)."""
-    from scipy import signal
-
     cfg = Config.default() if cfg is None else cfg
-    settings = cfg.plan
-    settings.validate()
     if f_gr_hz is _FROM_CONFIG:
-        f_gr_hz = settings.f_gr_hz or None
+        cfg.plan.validate()
+        f_gr_hz = cfg.plan.f_gr_hz or None
     rate = float(cfg.controller.rate_hz if rate_hz is None else rate_hz)
-    if f_gr_hz is not None:
-        f_gr_hz = float(f_gr_hz)
-        if not (np.isfinite(f_gr_hz) and 0 < f_gr_hz < 0.45 * rate):
-            raise ValueError(f"f_gr_hz must be in (0, {0.45 * rate:g}) Hz at the plan rate {rate:g} Hz, got {f_gr_hz}")
-    if not isinstance(ride, Ride):
-        raise TypeError(f"ride must be a loadersim.ride.Ride, got {type(ride).__name__}")
-    mech = Mechanism(cfg.mechanism, source=cfg.source)
-    dt = 1.0 / rate
-    on_grid = ride.resample(rate)
-    n_lead = round(settings.lead_in_s * rate)
-    n = n_lead + on_grid.n
-    t = (np.arange(n) - n_lead) * dt  # the ride starts at t = 0
-    w_loader = np.zeros((n, 2))
-    w_loader[n_lead:] = on_grid.omega[:, :2]
-    hp = signal.butter(1, settings.drift_hz, "highpass", fs=rate, output="sos")
-    w = _filter(hp, w_loader, settings.zero_phase)
-    if f_gr_hz is not None:
-        lp = signal.butter(settings.filter_order, f_gr_hz, fs=rate, output="sos")
-        w = _filter(lp, w, settings.zero_phase)
-    try:
-        s, s_dot = mech._model.integrate_inverse_velocity(
-            mech.neutral_lengths(), np.ascontiguousarray(w), dt, "platform"
-        )
-    except ValueError as e:
-        if not str(e).startswith("sample "):
-            raise
-        k = int(str(e).split()[1])
-        raise ValueError(
-            f"{ride.source}: the paper's kinematic plan leaves the reachable set at t = {t[k]:.3f} s ({e}); the "
-            f"ride tilts further than the platform can: scale it or raise drift_hz"
-        ) from None
-    s_ddot = _gradient(s_dot, dt)
-    force = mech.inverse_dynamics(s, s_dot, s_ddot)
+    f_gr_hz = _check_f_gr(f_gr_hz, rate)
+    pre = _prepare(ride, cfg, rate_hz, limits)
+    return _plan(pre, f_gr_hz, ride.source)
+
+
+def _plan(pre: _Prepared, f_gr_hz: float | None, source: str) -> Plan:
+    mech, settings = pre.mech, pre.cfg.plan
+    w, s, s_dot, s_ddot, force, pose = _paper_layer(pre, f_gr_hz, source)
     J = mech.angular_jacobian(s, "platform")
     omega_z = np.einsum("nj,nj->n", J[:, 2, :], s_dot)
     v_ok = np.einsum("nij,nj->ni", mech.point_jacobian(s, mech.com), s_dot)
-    pose = mech.forward(s)
-    lim = governor_limits(cfg, mech) if limits is None else limits
-    ref = _reference(mech, lim, settings, pose.roll, pose.pitch, dt)
+    ref = _reference(mech, pre.limits, settings, pose.roll, pose.pitch, pre.dt)
     ends = mech.end_stops
     roll_max, pitch_max = mech.workspace
     notes = {
@@ -303,10 +355,10 @@ def plan(
         "paper_outside_workspace_pitch_samples": int(np.count_nonzero(np.abs(pose.pitch) > pitch_max)),
     }
     return Plan(
-        t=t,
+        t=pre.t,
         f_gr_hz=f_gr_hz,
         settings=settings,
-        omega_loader=w_loader,
+        omega_loader=pre.w_loader,
         omega_filtered=w,
         s=s,
         s_dot=s_dot,
@@ -318,24 +370,44 @@ def plan(
         roll=pose.roll,
         pitch=pose.pitch,
         reference=ref,
-        ride=on_grid,
-        source=ride.source,
+        ride=pre.on_grid,
+        source=source,
         notes=notes,
     )
 
 
 # ---- the paper's study (Figs. 6 and 7) ----------------------------------------------------------------------
-def _pearson(a: np.ndarray, b: np.ndarray) -> float:
-    if np.std(a) == 0 or np.std(b) == 0:
-        return float("nan")
-    return float(np.corrcoef(a, b)[0, 1])
+def _pearson(a: np.ndarray, b: np.ndarray) -> np.ndarray:
+    """Pearson coefficients of every column of a (N, i) with every column of b (N, j): (i, j); NaN where a
+    column does not vary."""
+    return _pearson_blocks(a, b)[0]
+
+
+def _pearson_blocks(a: np.ndarray, *bs: np.ndarray) -> list[np.ndarray]:
+    """Pearson coefficients of the columns of a (N, i) with those of each b (N, j): one (i, j) per b, from one
+    pass over the samples (one centred matrix, one Gram product); NaN where a column does not vary."""
+    x = np.hstack([a, *bs])
+    z = x - x.mean(axis=0)
+    gram = z.T @ z
+    sd = np.sqrt(np.diag(gram))
+    scale = np.outer(sd, sd)
+    with np.errstate(invalid="ignore", divide="ignore"):
+        c = np.where(scale > 0, gram / scale, np.nan)
+    out, col, ni = [], a.shape[1], a.shape[1]
+    for b in bs:
+        out.append(c[:ni, col : col + b.shape[1]])
+        col += b.shape[1]
+    return out
 
 
 def _layer_figures(s_dot: np.ndarray, omega: np.ndarray, power: np.ndarray, omega_loader: np.ndarray) -> dict:
     """Pearson 2×2 (rows ṡ1, ṡ4; columns ω_x, ω_y), the same against the loader's rates, median |N_i|."""
-    C = [[_pearson(s_dot[:, i], omega[:, j]) for j in range(2)] for i in range(2)]
-    L = [[_pearson(s_dot[:, i], omega_loader[:, j]) for j in range(2)] for i in range(2)]
-    return {"pearson": C, "pearson_loader": L, "median_power_w": np.median(np.abs(power), axis=0).tolist()}
+    p, p_loader = _pearson_blocks(s_dot, omega, omega_loader)
+    return {
+        "pearson": p.tolist(),
+        "pearson_loader": p_loader.tolist(),
+        "median_power_w": np.median(np.abs(power), axis=0).tolist(),
+    }
 
 
 @dataclass
@@ -376,7 +448,14 @@ class StudyResult:
 
 
 def study(
-    ride: Ride, f_grs=STUDY_GRID_HZ, cfg: Config | None = None, *, rate_hz: float | None = None, progress=None
+    ride: Ride,
+    f_grs=STUDY_GRID_HZ,
+    cfg: Config | None = None,
+    *,
+    rate_hz: float | None = None,
+    progress=None,
+    workers: int | None = None,
+    reference: bool = True,
 ) -> StudyResult:
     """The paper's study (§5, Figs. 6–7) over the cut-offs `f_grs` and no filter, on both layers.
 
@@ -384,28 +463,43 @@ def study(
     (the paper's text says the reverse); the full 2×2 matrix is kept in each row. ω is the platform's commanded
     rate (the filtered one) for the paper's layer and J_ω·ṡ of the limited reference for ``ref_*``; the same
     coefficients against the loader's own (unfiltered) rates are in ``pearson_loader``. η_i = median|N_i|(f_gr) /
-    median|N_i|(no filter), taken over the ride (t ≥ 0). `progress(i, n)` is called after each plan."""
+    median|N_i|(no filter), taken over the ride (t ≥ 0). `progress(i, n)` is called after each plan.
+
+    What does not depend on f_gr (resampling, lead-in, drift removal, the planner's limits) is computed once; the
+    cut-offs run on `workers` threads (default: the machine's cores), the C++ loops releasing the GIL.
+    `reference` False plans the paper's layer only (its ``ref_*`` figures are then NaN): the calibration's fast
+    path."""
+    import os
+    from concurrent.futures import ThreadPoolExecutor, as_completed
+
     cfg = Config.default() if cfg is None else cfg
-    grid: list[float | None] = [float(f) for f in f_grs] + [None]
-    mech = Mechanism(cfg.mechanism, source=cfg.source)
-    limits = governor_limits(cfg, mech)  # the same for every cut-off
-    raw = []
-    for k, f in enumerate(grid):
-        p = plan(ride, f, cfg, rate_hz=rate_hz, limits=limits)
-        m = p.ride_mask
-        ref = p.reference
+    rate = float(cfg.controller.rate_hz if rate_hz is None else rate_hz)
+    grid: list[float | None] = [_check_f_gr(f, rate) for f in f_grs] + [None]
+    pre = _prepare(ride, cfg, rate_hz, None)
+    mech = pre.mech
+    m = slice(int(np.searchsorted(pre.t, -1e-12)), None)  # the ride, t ≥ 0 (the plan's time base is uniform)
+
+    nan_layer = {"pearson": [[np.nan] * 2] * 2, "pearson_loader": [[np.nan] * 2] * 2, "median_power_w": [np.nan] * 2}
+
+    def one(f):
+        w, _, s_dot, _, force, pose = _paper_layer(pre, f, ride.source)
+        paper = _layer_figures(s_dot[m], w[m], force[m] * s_dot[m], pre.w_loader[m])
+        if not reference:
+            return f, paper, nan_layer, {"limited_samples": None}
+        ref = _reference(mech, pre.limits, cfg.plan, pose.roll, pose.pitch, pre.dt, attitude=False)
         J = mech.angular_jacobian(ref.s[m], "platform")
         w_ref = np.einsum("nij,nj->ni", J, ref.s_dot[m])[:, :2]
-        raw.append(
-            (
-                f,
-                _layer_figures(p.s_dot[m], p.omega_filtered[m], p.power[m], p.omega_loader[m]),
-                _layer_figures(ref.s_dot[m], w_ref, ref.power[m], p.omega_loader[m]),
-                ref.events,
-            )
-        )
-        if progress is not None:
-            progress(k + 1, len(grid))
+        return f, paper, _layer_figures(ref.s_dot[m], w_ref, ref.power[m], pre.w_loader[m]), ref.events
+
+    n_workers = max(1, min(len(grid), os.cpu_count() or 1) if workers is None else int(workers))
+    raw: dict = {}
+    with ThreadPoolExecutor(max_workers=n_workers) as pool:
+        futures = {pool.submit(one, f): k for k, f in enumerate(grid)}
+        for done, fut in enumerate(as_completed(futures), start=1):
+            raw[futures[fut]] = fut.result()
+            if progress is not None:
+                progress(done, len(grid))
+    raw = [raw[k] for k in range(len(grid))]
     base, base_ref = raw[-1][1]["median_power_w"], raw[-1][2]["median_power_w"]
     rows = []
     for f, kin, refl, events in raw:

@@ -24,6 +24,7 @@ __all__ = ["FIGURES", "REPORT_FILES", "summary_table", "write_report"]
 FIGURES = (
     "ride.png",
     "ride_spectra.png",
+    "ride_cab_body.png",
     "attitude.png",
     "actuators.png",
     "study_pearson.png",
@@ -53,6 +54,25 @@ def _save(fig, out: Path, name: str) -> Path:
     return out / name
 
 
+def _trace(t: np.ndarray, y: np.ndarray, bins: int = 2000) -> tuple[np.ndarray, np.ndarray]:
+    """A long time history thinned for drawing without losing a peak: per bin of samples its minimum and its
+    maximum, in time order. At the report's 90 dpi a bin of a 2000-bin trace is a fraction of a pixel, so the
+    drawing is that of every sample, and matplotlib draws 4000 points in place of 240 000."""
+    t, y = np.asarray(t), np.asarray(y)
+    n = y.shape[0]
+    if n <= 4 * bins:
+        return t, y
+    k = n // bins
+    m = k * bins
+    tb, yb = t[:m].reshape(bins, k), y[:m].reshape(bins, k)
+    lo, hi = yb.argmin(axis=1), yb.argmax(axis=1)
+    first, second = np.minimum(lo, hi), np.maximum(lo, hi)
+    rows = np.arange(bins)
+    tt = np.column_stack([tb[rows, first], tb[rows, second]]).ravel()
+    yy = np.column_stack([yb[rows, first], yb[rows, second]]).ravel()
+    return np.concatenate([tt, t[m:]]), np.concatenate([yy, y[m:]])
+
+
 def _psd(x: np.ndarray, fs: float):
     from scipy import signal
 
@@ -67,16 +87,16 @@ def _fig_ride(job, out):
     roll, pitch = r.attitude()
     fig, ax = plt.subplots(3, 1, figsize=(11, 8), sharex=True)
     for k, lab in enumerate(("ω_x (roll rate)", "ω_y (pitch rate)", "ω_z (yaw rate)")):
-        ax[0].plot(r.t, r.omega[:, k], lw=0.5, label=lab)
+        ax[0].plot(*_trace(r.t, r.omega[:, k]), lw=0.5, label=lab)
     ax[0].set_ylabel("angular velocity, rad/s")
     ax[0].legend(loc="upper right", fontsize=8)
     g = job.cfg.mechanism.gravity_mps2
     for k, lab in enumerate(("f_x", "f_y", f"f_z − {g:g}")):
-        ax[1].plot(r.t, r.accel[:, k] - (g if k == 2 else 0.0), lw=0.5, label=lab)
+        ax[1].plot(*_trace(r.t, r.accel[:, k] - (g if k == 2 else 0.0)), lw=0.5, label=lab)
     ax[1].set_ylabel("specific force at the IMU, m/s²")
     ax[1].legend(loc="upper right", fontsize=8)
-    ax[2].plot(r.t, np.degrees(roll), label="roll")
-    ax[2].plot(r.t, np.degrees(pitch), label="pitch")
+    ax[2].plot(*_trace(r.t, np.degrees(roll)), label="roll")
+    ax[2].plot(*_trace(r.t, np.degrees(pitch)), label="pitch")
     ax[2].set_ylabel("attitude, deg")
     ax[2].set_xlabel("time, s")
     ax[2].legend(loc="upper right", fontsize=8)
@@ -84,30 +104,93 @@ def _fig_ride(job, out):
     return _save(fig, out, "ride.png")
 
 
+def _body_of(ride):
+    """The body's own motion of a synthetic cab ride (meta["body"]), or None (a body-only ride, a log)."""
+    if ride.meta.get("cab") is None:
+        return None
+    return ride.meta.get("body")
+
+
 def _fig_ride_spectra(job, out):
     plt = _plt()
     r = job.ride
     fs = r.rate_hz
+    body = _body_of(r)
     fig, ax = plt.subplots(1, 2, figsize=(11, 4))
 
-    def draw(a, x, lab):  # log scale where there is content (a log may hold a constant channel)
+    def draw(a, x, lab, fs=fs, **kw):  # log scale where there is content (a log may hold a constant channel)
         f, p = _psd(x, fs)
-        (a.semilogy if np.any(p > 0) else a.plot)(f, p, label=lab)
+        (a.semilogy if np.any(p > 0) else a.plot)(f, p, label=lab, **kw)
 
+    where = "cab" if body is not None else "ride"
     for k, lab in enumerate(("ω_x", "ω_y")):
-        draw(ax[0], r.omega[:, k], lab)
+        draw(ax[0], r.omega[:, k], f"{lab}, {where}")
     ax[0].set_ylabel("PSD, (rad/s)²/Hz")
-    for k, lab in enumerate(("f_x at the IMU", "f_y at the IMU")):
-        draw(ax[1], r.accel[:, k], lab)
+    for k, lab in enumerate(("f_x at P1", "f_y at P1")):
+        draw(ax[1], r.accel[:, k], f"{lab}, {where}")
     ax[1].set_ylabel("PSD, (m/s²)²/Hz")
+    if body is not None:
+        fb = 1.0 / float(body["t"][1] - body["t"][0])
+        for k, lab in enumerate(("ω_x", "ω_y")):
+            draw(ax[0], body["omega"][:, k], f"{lab}, body", fs=fb, ls=":", lw=0.9)
+        for k, lab in enumerate(("f_x", "f_y")):
+            draw(ax[1], body["accel"][:, k], f"{lab}, body", fs=fb, ls=":", lw=0.9)
     for a in ax:
         a.axvline(8.0, color="k", ls="--", lw=0.8)
         a.set_xlim(0, 25)
         a.set_xlabel("frequency, Hz (dashed: 8 Hz)")
-        a.legend(fontsize=8)
+        a.legend(fontsize=7)
     ax[0].set_title("angular velocity (cf. paper Fig. 4)")
     ax[1].set_title("specific force at the IMU point P1 (cf. paper Fig. 5)")
     return _save(fig, out, "ride_spectra.png")
+
+
+def _body_summary(ride) -> dict | None:
+    """The paper's §4 figures for the body's own motion of a cab ride (None without a cab layer)."""
+    body = _body_of(ride)
+    if body is None:
+        return None
+    return {
+        "max_abs_omega_x_radps": float(np.max(np.abs(body["omega"][:, 0]))),
+        "max_abs_omega_y_radps": float(np.max(np.abs(body["omega"][:, 1]))),
+        "roll_range_deg": float(np.degrees(np.ptp(body["roll"]))),
+        "pitch_range_deg": float(np.degrees(np.ptp(body["pitch"]))),
+        "max_abs_accel_x_mps2": float(np.max(np.abs(body["accel"][:, 0]))),
+        "max_abs_accel_y_mps2": float(np.max(np.abs(body["accel"][:, 1]))),
+    }
+
+
+def _fig_ride_cab_body(job, out):
+    """The cab on its mounts beside the body it rides on: 4 s of ω and f at P1, and their summary figures."""
+    plt = _plt()
+    r = job.ride
+    body = _body_of(r)
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    if body is None:
+        for a in ax.flat:
+            a.axis("off")
+        ax[0, 0].text(
+            0.0, 0.5, f"{r.source}: no cab layer (a body-only ride or a log), nothing to compare", fontsize=10
+        )
+        return _save(fig, out, "ride_cab_body.png")
+    t0 = float(r.t[0]) + 0.5 * r.duration_s
+    win = (r.t >= t0) & (r.t <= t0 + 4.0)
+    bw = (body["t"] >= t0) & (body["t"] <= t0 + 4.0)
+    for j, (key, unit, labs) in enumerate(
+        (("omega", "rad/s", ("ω_x (roll rate)", "ω_y (pitch rate)")), ("accel", "m/s²", ("f_x at P1", "f_y at P1")))
+    ):
+        for k in range(2):
+            a = ax[j, k]
+            a.plot(body["t"][bw], body[key][bw, k], lw=0.8, label="body (no cab)")
+            a.plot(r.t[win], getattr(r, key)[win, k], lw=0.8, label="cab on its mounts")
+            a.set_ylabel(f"{labs[k]}, {unit}")
+            a.legend(fontsize=7, loc="upper right")
+            a.grid(alpha=0.3)
+    for a in ax[1]:
+        a.set_xlabel("time, s")
+    fc = r.meta["cab"]["natural_frequencies_hz"]
+    ax[0, 0].set_title("cab modes: " + ", ".join(f"{k} {v:.1f}" for k, v in fc.items()) + " Hz", fontsize=8)
+    return _save(fig, out, "ride_cab_body.png")
 
 
 def _fig_attitude(job, out):
@@ -120,10 +203,10 @@ def _fig_attitude(job, out):
         (ax[0], "roll", roll_l, p.roll, p.reference.roll, res.roll),
         (ax[1], "pitch", pitch_l, p.pitch, p.reference.pitch, res.pitch),
     ):
-        a.plot(p.t[m], np.degrees(loader - loader.mean()), lw=0.6, label="loader (mean removed)")
-        a.plot(p.t, np.degrees(paper), lw=0.6, label="planned, paper layer")
-        a.plot(p.t, np.degrees(ref), lw=0.6, label="reference (washout, limits)")
-        a.plot(p.t, np.degrees(act), lw=0.6, ls="--", label="achieved (closed loop)")
+        a.plot(*_trace(p.t[m], np.degrees(loader - loader.mean())), lw=0.6, label="loader (mean removed)")
+        a.plot(*_trace(p.t, np.degrees(paper)), lw=0.6, label="planned, paper layer")
+        a.plot(*_trace(p.t, np.degrees(ref)), lw=0.6, label="reference (washout, limits)")
+        a.plot(*_trace(p.t, np.degrees(act)), lw=0.6, ls="--", label="achieved (closed loop)")
         a.set_ylabel(f"{name}, deg")
         a.legend(loc="upper right", fontsize=8, ncol=2)
     ax[1].set_xlabel("time, s")
@@ -139,8 +222,8 @@ def _fig_actuators(job, out):
     fig, ax = plt.subplots(4, 2, figsize=(12, 10), sharex=True)
     for i, name in enumerate(("actuator 1", "actuator 4")):
         a = ax[0, i]
-        a.plot(p.t, p.reference.s[:, i], lw=0.6, label="reference")
-        a.plot(p.t, res.s[:, i], lw=0.6, ls="--", label="achieved")
+        a.plot(*_trace(p.t, p.reference.s[:, i]), lw=0.6, label="reference")
+        a.plot(*_trace(p.t, res.s[:, i]), lw=0.6, ls="--", label="achieved")
         for y in f["soft_limits_m"][0][i], f["soft_limits_m"][1][i]:
             a.axhline(y, color="r", lw=0.8)
         for y in f["end_stops_m"][i]:
@@ -149,34 +232,35 @@ def _fig_actuators(job, out):
         a.set_title(f"{name} (red: soft limits, black: end stops)")
         a.legend(fontsize=8)
         a = ax[1, i]
-        a.plot(p.t, res.s_dot[:, i], lw=0.5)
+        a.plot(*_trace(p.t, res.s_dot[:, i]), lw=0.5)
         v = f["velocity_limit_mps"][i]
         a.axhline(v, color="r", lw=0.8)
         a.axhline(-v, color="r", lw=0.8)
         a.set_ylabel("velocity, m/s")
         a = ax[2, i]
-        a.plot(p.t, res.force[:, i] / 1e3, lw=0.5, label="hydraulic force")
-        a.plot(p.t, p.reference.force[:, i] / 1e3, lw=0.5, label="planned (3.7)")
+        a.plot(*_trace(p.t, res.force[:, i] / 1e3), lw=0.5, label="hydraulic force")
+        a.plot(*_trace(p.t, p.reference.force[:, i] / 1e3), lw=0.5, label="planned (3.7)")
         cap_up = capability(job.cfg, i, np.ones_like(res.s_dot[:, i]), res.s_dot[:, i])
         cap_dn = capability(job.cfg, i, -np.ones_like(res.s_dot[:, i]), res.s_dot[:, i])
-        a.plot(p.t, cap_up / 1e3, color="r", lw=0.6, label="capability at that velocity")
-        a.plot(p.t, -cap_dn / 1e3, color="r", lw=0.6)  # capability is a magnitude: pulling is negative force
+        a.plot(*_trace(p.t, cap_up / 1e3), color="r", lw=0.6, label="capability at that velocity")
+        a.plot(*_trace(p.t, -cap_dn / 1e3), color="r", lw=0.6)  # capability is a magnitude: pulling is negative force
         a.set_ylabel("force, kN")
         a.legend(fontsize=8)
         a = ax[3, i]
-        a.plot(p.t, res.force[:, i] * res.s_dot[:, i] / 1e3, lw=0.5)
+        a.plot(*_trace(p.t, res.force[:, i] * res.s_dot[:, i] / 1e3), lw=0.5)
         a.set_ylabel("power F·ṡ, kW")
         a.set_xlabel("time, s")
     return _save(fig, out, "actuators.png")
 
 
-def _study_axes(job, out, keys, ylabel, title, name, paper_note):
+def _study_axes(job, out, keys, ylabel, title, name, paper_note, paper_mark):
     plt = _plt()
     st = job.study
     f = st.f_gr
     fig, ax = plt.subplots(figsize=(7.5, 4.5))
     for key, lab, style in keys:
         ax.plot(f, st.column(key), style, label=lab)
+    paper_mark(ax)
     ax.set_xlabel("low-pass limit f_gr, Hz")
     ax.set_ylabel(ylabel)
     ax.set_title(title)
@@ -200,6 +284,7 @@ def _fig_study(job, out):
         "Fig. 6: actuator velocity vs platform angular velocity",
         "study_pearson.png",
         "paper: |p| close to 1",
+        lambda ax: ax.axhline(1.0, color="k", ls=":", lw=1.0, label="paper: |p| ≈ 1"),
     )
     b = _study_axes(
         job,
@@ -214,6 +299,7 @@ def _fig_study(job, out):
         "Fig. 7: power coefficients",
         "study_power.png",
         "paper: ≈ 50 % less power at f_gr = 7 Hz",
+        lambda ax: ax.plot([7.0], [0.5], "k*", ms=12, label="paper: η ≈ 0.5 at 7 Hz"),
     )
     return a, b
 
@@ -293,12 +379,12 @@ def _fig_power_unit(job, out):
     p, res, h = job.plan, job.sim, job.power_unit
     m = p.ride_mask
     fig, ax = plt.subplots(2, 1, figsize=(11, 6), sharex=True)
-    ax[0].plot(p.t[m], res.supply_flow[m] * 60e3, lw=0.5, label="supply flow")
+    ax[0].plot(*_trace(p.t[m], res.supply_flow[m] * 60e3), lw=0.5, label="supply flow")
     ax[0].axhline(h.pump_flow_lpm, color="r", lw=0.8, label=f"pump {h.pump_flow_lpm:.1f} L/min")
     ax[0].axhline(h.mean_flow_lpm, color="k", ls="--", lw=0.8, label="mean")
     ax[0].set_ylabel("flow, L/min")
     ax[0].legend(fontsize=8)
-    ax[1].plot(p.t[m], res.supply_power[m] / 1e3, lw=0.5)
+    ax[1].plot(*_trace(p.t[m], res.supply_power[m] / 1e3), lw=0.5)
     ax[1].set_ylabel("power unit output, kW")
     ax[1].set_xlabel("time, s")
     ax[0].set_title("what the hydraulic power unit supplies")
@@ -444,7 +530,8 @@ def _write_tables(job, out: Path) -> None:
         w.writerow(list(cols))
         for k in range(0, p.t.size, step):
             w.writerow([f"{v[k]:.7g}" for v in cols.values()])
-    np.savez_compressed(
+    # uncompressed: full-rate float64 signals with noise in them deflate by only ~15 %, for ~4 s of a demo run
+    np.savez(
         out / "timeseries.npz",
         **cols,
         omega_loader_radps=p.omega_loader,
@@ -460,37 +547,57 @@ def _write_tables(job, out: Path) -> None:
 
 
 def _ride_note(ride, summary: dict) -> str:
-    """What the ride's figures mean next to the paper's (for the synthetic ride: docs/ride-model.md §5–7)."""
+    """What the ride's figures mean next to the paper's (for the synthetic ride: docs/ride-model.md §5–8)."""
     fn = ride.meta.get("natural_frequencies_hz")
     if not fn:
         return f"Ride read from {ride.source}; repairs: {ride.repairs or 'none'}."
+    rates = (
+        f"Its rate peaks, {summary['max_abs_omega_x_radps']:.2f} and {summary['max_abs_omega_y_radps']:.2f} rad/s, "
+        "stay far below the paper's 4.5 and 3.0 rad/s, which contradict the paper's own accelerations and ranges for "
+        "any rigid loader on tyres and for a cab on its mounts (an erratum of the paper, docs/ride-model.md §7–8): "
+        "a body rolling at 4.5 rad/s within ±6.3° would have an angular acceleration of ≈ 180 rad/s², and "
+        f"≈ 80 m/s² at a point 0.45 m from its roll axis. The body's modes are at {fn['pitch']:.2f} (pitch), "
+        f"{fn['roll']:.2f} (roll) and "
+        f"{fn['bounce']:.2f} Hz (bounce)."
+    )
+    cab = ride.meta.get("cab")
+    if cab is None:
+        return (
+            "The body-only synthetic ride is calibrated to the paper's angle ranges. " + rates + " The specific force "
+            f"at P1 is max |f_x| {summary['max_abs_accel_x_mps2']:.2f} and |f_y| "
+            f"{summary['max_abs_accel_y_mps2']:.2f} m/s² against the paper's ≈ 4.5."
+        )
+    fc = cab["natural_frequencies_hz"]
     return (
-        "The synthetic ride is calibrated to the paper's angle ranges. Its rate peaks, "
-        f"{summary['max_abs_omega_x_radps']:.2f} and {summary['max_abs_omega_y_radps']:.2f} rad/s, are about a "
-        "fourteenth of the paper's 4.5 and 3.0: with its wheels on the ground a 17 t loader on its tyres cannot roll "
-        "or pitch faster. The paper's peaks over its half-ranges need 6.5 and 5.2 Hz of motion at full angle, and "
-        f"the body's modes are at {fn['pitch']:.2f} (pitch), {fn['roll']:.2f} (roll) and {fn['bounce']:.2f} Hz "
-        "(bounce). The specific force at P1 is reported as the model gives it: max |f_x| "
+        "The synthetic ride is the cab on its elastomer mounts, riding on the loader's body over the enveloped "
+        "terrain, with P1 on the cab floor; calibrated to the paper's angle ranges, its lateral acceleration and the "
+        "pitch side of its power finding "
+        f"(docs/ride-model.md §5). The cab's modes are at {', '.join(f'{k} {v:.1f}' for k, v in fc.items())} Hz; "
+        "the lug line (speed / lug pitch and its harmonics) drives its roll and pitch modes. Max |f_x| at P1 "
         f"{summary['max_abs_accel_x_mps2']:.2f} and |f_y| {summary['max_abs_accel_y_mps2']:.2f} m/s² against the "
-        "paper's ≈ 4.5. A body rolling at the paper's 4.5 rad/s within ±6.3° would have an angular acceleration of "
-        "≈ 180 rad/s², and ≈ 80 m/s² at a point 0.45 m from its roll axis; the paper's accelerations fit a ride like "
-        "this model's, not its own rate peaks (docs/ride-model.md §6–7)."
+        "paper's ≈ 4.5. " + rates + " Neither the roll side of the paper's 50 % power saving nor its f_x can be "
+        "reached with physical parameters (docs/ride-model.md §6): the lug line, the only drive in the band, reaches "
+        "the cab's roll only through the body's roll on its two front tyres."
     )
 
 
 def _html(job, out: Path, table: str) -> str:
     m = job.meta
     ride_sum = job.ride.summary()
+    body_sum = _body_summary(job.ride)
     calib = "".join(
-        f"<tr><td>{html.escape(k)}</td><td>{ride_sum[k]:.3f}</td><td>{v:g}</td>"
-        f"<td>{100 * (ride_sum[k] / v - 1):+.1f} %</td></tr>"
+        f"<tr><td>{html.escape(k)}</td><td>{ride_sum[k]:.3f}</td>"
+        + (f"<td>{body_sum[k]:.3f}</td>" if body_sum else "")
+        + f"<td>{v:g}</td><td>{100 * (ride_sum[k] / v - 1):+.1f} %</td></tr>"
         for k, v in PAPER_RIDE.items()
     )
+    calib_head = "<tr><th>figure</th><th>this ride</th>" + ("<th>body alone</th>" if body_sum else "")
+    calib_head += "<th>paper</th><th>difference</th></tr>"
     fl = job.fidelity.false_lateral
     h = job.power_unit
     esc = html.escape
     sections = [
-        ("The ride", ["ride.png", "ride_spectra.png"]),
+        ("The ride", ["ride.png", "ride_spectra.png", "ride_cab_body.png"]),
         ("Planned vs achieved", ["attitude.png", "actuators.png"]),
         ("The paper's study (Figs. 6 and 7)", ["study_pearson.png", "study_power.png"]),
         ("Cue fidelity", ["cues.png", "cue_bands.png"]),
@@ -510,7 +617,7 @@ def _html(job, out: Path, table: str) -> str:
         f"{m['plan_rate_hz']:.0f} Hz; run in {m['timings']['total_s']:.1f} s.</p>",
         "<h2>Summary</h2><pre>" + esc(table) + "</pre>",
         "<h2>The ride against the paper's measured figures (§4)</h2>",
-        "<table><tr><th>figure</th><th>this ride</th><th>paper</th><th>difference</th></tr>" + calib + "</table>",
+        "<table>" + calib_head + calib + "</table>",
         f"<p>{esc(_ride_note(job.ride, ride_sum))}</p>",
     ]
     for title, figs in sections:
@@ -531,8 +638,9 @@ def _html(job, out: Path, table: str) -> str:
                 share.append(100 * pxx[f > 7.0].sum() / max(pxx.sum(), 1e-300))
             body.append(
                 f"<p>This ride carries {share[0]:.2f} % (ω_x) and {share[1]:.2f} % (ω_y) of its rate power above 7 Hz. "
-                "A 7 Hz low-pass can remove little of the actuators' power here. The paper's ≈ 50 % saving means "
-                "that much of its measured ride lay above 7 Hz, the same content its 4.5 rad/s peaks point to.</p>"
+                "The power coefficient reacts to more than that share: above 7 Hz the actuators' forces grow with "
+                "the square of frequency, so a few per cent of the rate power there can hold most of the median "
+                "power |F·ṡ|. The paper's ≈ 50 % saving means that much of its measured ride lay above 7 Hz.</p>"
             )
         if title == "Cue fidelity":
             body.append(f"<p>{esc(job.fidelity.point)}. Means removed.</p>")
@@ -565,6 +673,7 @@ def write_report(job, out_dir) -> dict[str, Path]:
     out.mkdir(parents=True, exist_ok=True)
     _fig_ride(job, out)
     _fig_ride_spectra(job, out)
+    _fig_ride_cab_body(job, out)
     _fig_attitude(job, out)
     _fig_actuators(job, out)
     _fig_study(job, out)

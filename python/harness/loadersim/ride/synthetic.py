@@ -40,6 +40,7 @@ import scipy.signal
 import scipy.special
 
 from ._ride import Ride
+from .cab import CabModel, CabParams
 
 __all__ = [
     "DEFAULT_SEED",
@@ -87,18 +88,20 @@ class RideModelParams:
     # ---- tyres ---------------------------------------------------------------------------------------------------
     tyre_stiffness_npm: float = 1.2e6  # vertical, per tyre (23.5-25 L-3 at working pressure)
     tyre_damping_ratio: float = 0.07  # sets c = 2ζ·√(k·m/4) per tyre
+    tyre_radius_m: float = 0.8  # unloaded radius of a 23.5-25 (overall diameter ≈ 1.6 m)
+    tyre_enveloping: bool = True  # average the ground over each axle's contact length (else a point contact)
     # ---- terrain ---------------------------------------------------------------------------------------------------
     terrain_class: str = "F"
-    terrain_gd_n0_m3: float | None = 14.9e-3  # Gd(n0) inside the class's band; None: the class's geometric mean
+    terrain_gd_n0_m3: float | None = 15.25e-3  # Gd(n0) inside the class's band; None: the class's geometric mean
     speed_mps: float = 1.5  # 0: standing still
     waviness: float = 3.0  # ISO 8608 exponent w in Gd(n) = Gd(n0)·(n/n0)^−w
-    n_min_cpm: float = 0.011  # the profile's band, cycles/m (ISO 8608's band: wavelengths 90 m ...
-    n_max_cpm: float = 2.83  # ... to 0.35 m; shorter waves are bridged by the ~0.4 m long contact patch)
+    n_min_cpm: float = 0.011  # the profile's band, cycles/m: ISO 8608's 90 m waves ...
+    n_max_cpm: float = 10.0  # ... to 0.1 m, ISO 8608's law carried past its 2.83 cycles/m; the contact filters it
     track_correlation: float | None = None  # left/right correlation at every wavelength; None: isotropic surface
-    long_wave_correlation: float = 0.96  # with track_correlation None: the isotropic coherence times this
+    long_wave_correlation: float = 0.953  # with track_correlation None: the isotropic coherence times this
     # ---- lugs ------------------------------------------------------------------------------------------------------
     lug_pitch_m: float = 0.25  # ground distance between successive lug bars under one tyre
-    lug_amplitude_m: float = 0.002  # vertical amplitude of the lug profile's fundamental
+    lug_amplitude_m: float = 0.006  # vertical amplitude of the lug profile's fundamental
     lug_harmonics: int = 3  # the fundamental and lug_harmonics − 1 overtones
     lug_harmonic_ratio: float = 0.5  # harmonic h has the amplitude lug_amplitude_m · ratio^(h − 1)
     # ---- points ----------------------------------------------------------------------------------------------------
@@ -114,6 +117,7 @@ class RideModelParams:
             "track_m",
             "rear_axle_roll_inertia_kgm2",
             "tyre_stiffness_npm",
+            "tyre_radius_m",
             "n_min_cpm",
             "n_max_cpm",
             "lug_pitch_m",
@@ -137,6 +141,8 @@ class RideModelParams:
                     f"terrain_gd_n0_m3 must lie in class {self.terrain_class}'s band [{lo:g}, {hi:g}] m³, "
                     f"got {self.terrain_gd_n0_m3!r}"
                 )
+        if not isinstance(self.tyre_enveloping, bool | np.bool_):
+            raise ValueError(f"tyre_enveloping must be True or False, got {self.tyre_enveloping!r}")
         if isinstance(self.lug_harmonics, bool) or not isinstance(self.lug_harmonics, int) or self.lug_harmonics < 1:
             raise ValueError(f"lug_harmonics must be an integer ≥ 1, got {self.lug_harmonics!r}")
         for name in ("cog_m", "imu_point_m", "cab_point_m"):
@@ -328,14 +334,7 @@ class RideModel:
 
     def discretise(self, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """Exact first-order-hold step x[k+1] = Φ·x[k] + Γ0·U[k] + Γ1·U[k+1], state x = (q, q̇), input U = (u, u̇)."""
-        n, m = self.A.shape[0], self.B.shape[1]
-        big = np.zeros((n + 2 * m, n + 2 * m))
-        big[:n, :n] = self.A * dt_s
-        big[:n, n : n + m] = self.B * dt_s
-        big[n : n + m, n + m :] = np.eye(m)
-        e = scipy.linalg.expm(big)
-        phi, g1, g2 = e[:n, :n], e[:n, n : n + m], e[:n, n + m :]
-        return phi, g1 - g2, g2
+        return foh_discretise(self.A, self.B, dt_s)
 
     def simulate(self, dt_s: float, u: np.ndarray, du: np.ndarray) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
         """q, q̇, q̈ ((N, 4) each) for ground heights u and their rates du ((N, 4)), starting from rest in the
@@ -343,59 +342,134 @@ class RideModel:
         phi, g0, g1 = self.discretise(dt_s)
         uu = np.hstack([u, du])
         x0 = np.concatenate([np.linalg.solve(self.K, self.k * self.J.T @ u[0]), np.zeros(4)])
-        lam, vec = np.linalg.eig(phi)
-        vinv = np.linalg.inv(vec)
-        drive = (uu[:-1] @ g0.T + uu[1:] @ g1.T) @ vinv.T  # the step's input in modal coordinates, (N − 1, 8)
-        y0 = vinv @ x0
-        y = np.empty((u.shape[0], lam.size), dtype=complex)
-        y[0] = y0
-        for j in range(lam.size):  # y_j[k+1] = λ_j·y_j[k] + drive_j[k]: one first-order filter per mode
-            y[1:, j], _ = scipy.signal.lfilter([1.0], [1.0, -lam[j]], drive[:, j], zi=[lam[j] * y0[j]])
-        x = (y @ vec.T).real
+        x = modal_run(phi, uu[:-1] @ g0.T + uu[1:] @ g1.T, x0)
         q, dq = x[:, :4], x[:, 4:]
         ddq = (-q @ self.K.T - dq @ self.C.T + (self.k * u + self.c * du) @ self.J) @ self._minv.T
         return q, dq, ddq
 
+    def contact_lengths_m(self) -> tuple[float, float]:
+        """Tyre contact length of the front and the rear axle, m: the chord 2·√(2Rδ − δ²) of the tyre's radius R
+        at its static deflection δ (load over stiffness)."""
+        loads = self.static_tyre_loads_n()
+        out = []
+        for load in (loads[0], loads[2]):
+            delta = load / self.k
+            out.append(2.0 * math.sqrt(max(2.0 * self.params.tyre_radius_m * delta - delta**2, 0.0)))
+        return out[0], out[1]
+
+
+def foh_discretise(A: np.ndarray, B: np.ndarray, dt_s: float) -> tuple[np.ndarray, np.ndarray, np.ndarray]:
+    """(Φ, Γ0, Γ1) of ẋ = A·x + B·U for U linear between samples (first-order hold), exact: x[k+1] = Φ·x[k] +
+    Γ0·U[k] + Γ1·U[k+1], from the matrix exponential of the augmented system (as scipy.signal.lsim does)."""
+    n, m = A.shape[0], B.shape[1]
+    big = np.zeros((n + 2 * m, n + 2 * m))
+    big[:n, :n] = A * dt_s
+    big[:n, n : n + m] = B * dt_s
+    big[n : n + m, n + m :] = np.eye(m)
+    e = scipy.linalg.expm(big)
+    phi, g1, g2 = e[:n, :n], e[:n, n : n + m], e[:n, n + m :]
+    return phi, g1 - g2, g2
+
+
+def modal_run(phi: np.ndarray, drive: np.ndarray, x0: np.ndarray) -> np.ndarray:
+    """x[k+1] = Φ·x[k] + drive[k] from x0, (N, n) with N = len(drive) + 1: in Φ's eigen-coordinates each state is
+    one first-order recursion, run by scipy.signal.lfilter (no Python loop over samples). Φ and the drive are
+    real, so of each complex-conjugate pair of modes one is run and the state takes twice its real part."""
+    lam, vec = np.linalg.eig(phi)
+    vinv = np.linalg.inv(vec)
+    keep = np.flatnonzero(lam.imag >= 0)  # one of each conjugate pair, and the real modes
+    weight = np.where(lam[keep].imag > 0, 2.0, 1.0)
+    d = drive @ vinv[keep].T
+    y0 = vinv[keep] @ x0
+    y = np.empty((drive.shape[0] + 1, keep.size), dtype=complex)
+    y[0] = y0
+    for j in range(keep.size):  # y_j[k+1] = λ_j·y_j[k] + d_j[k]
+        lj = lam[keep[j]]
+        y[1:, j], _ = scipy.signal.lfilter([1.0], [1.0, -lj], d[:, j], zi=[lj * y0[j]])
+    return (y @ (vec[:, keep] * weight).T).real
+
 
 # ---- the ride ------------------------------------------------------------------------------------------------------
+# The presets: the body ride's parameters, the cab's (None: no cab, the body's own motion) and the default seed.
+# "cab" (the default) is the loader's cab on its mounts over the enveloped terrain, calibrated in
+# docs/ride-model.md §5; "body" is the body-only ride as calibrated before the cab layer (point contact, the
+# terrain cut at 2.83 cycles/m), kept for comparison and reproducibility.
+BODY_PRESET_PARAMS = RideModelParams(
+    tyre_enveloping=False,
+    n_max_cpm=2.83,
+    terrain_gd_n0_m3=14.9e-3,
+    long_wave_correlation=0.96,
+    lug_amplitude_m=0.002,
+)
+PRESETS = ("cab", "body")
+DEFAULT_SEEDS = {"cab": DEFAULT_SEED, "body": 87}
+
+
+def preset(name: str) -> tuple[RideModelParams, CabParams | None, int]:
+    """(body parameters, cab parameters or None, default seed) of a ride preset, "cab" or "body"."""
+    if name == "cab":
+        return RideModelParams(), CabParams(), DEFAULT_SEEDS["cab"]
+    if name == "body":
+        return BODY_PRESET_PARAMS, None, DEFAULT_SEEDS["body"]
+    raise ValueError(f"preset must be one of {', '.join(repr(p) for p in PRESETS)}, got {name!r}")
+
+
 def synthetic(
     duration_s: float = 120.0,
-    seed: int = DEFAULT_SEED,
+    seed: int | None = None,
     *,
+    preset: str = "cab",
     terrain_class: str | None = None,
     speed_mps: float | None = None,
     imu_point_m=None,
     cab_point_m=None,
     rate_hz: float = 1000.0,
     params: RideModelParams | None = None,
+    cab: CabParams | None = None,
     **overrides,
 ) -> Ride:
-    """A synthetic ride of ``duration_s`` s sampled at ``rate_hz``, deterministic for a given ``seed``.
+    """A synthetic ride of ``duration_s`` s sampled at ``rate_hz``, deterministic for a given ``seed`` (default:
+    the preset's calibrated drive).
 
-    The model is ``params`` (default :class:`RideModelParams`); ``terrain_class``, ``speed_mps``,
-    ``imu_point_m`` (P1), ``cab_point_m`` and any other field of :class:`RideModelParams` given as a keyword
-    override it. A different ``terrain_class`` alone resets ``terrain_gd_n0_m3`` to the new class's geometric mean
-    (unless that is given too); ``speed_mps=0`` is the loader standing still. The Ride carries ω and the specific
-    force at P1, the exact roll and pitch, and in ``meta`` every parameter, the seed and derived figures (natural
-    frequencies, damping ratios, tyre loads and how often one would pull, the rear axle's roll range).
+    ``preset`` "cab" (default): the cab on its mounts (``cab``, default :class:`CabParams`) on the loader's body,
+    with P1 on the cab; the Ride's ω, specific force, roll and pitch are the cab's, and ``meta["body"]`` holds the
+    body's own (t, omega, accel at P1 as if P1 were on the body, roll, pitch). "body": the body-only ride.
+
+    The body model is ``params`` (default: the preset's); ``terrain_class``, ``speed_mps``, ``imu_point_m`` (P1),
+    ``cab_point_m`` and any other field of :class:`RideModelParams` given as a keyword override it. A different
+    ``terrain_class`` alone resets ``terrain_gd_n0_m3`` to the new class's geometric mean (unless that is given
+    too); ``speed_mps=0`` is the loader standing still. ``meta`` carries every parameter, the seed and derived
+    figures (natural frequencies, damping ratios, tyre loads and how often one would pull, the rear axle's roll
+    range; with the cab its modes, static and peak mount deflections and how often a mount would reach its
+    snubber).
     """
     _check_real("duration_s", duration_s, lower=0.0, strict=True)
     _check_real("rate_hz", rate_hz, lower=0.0, strict=True)
+    if not isinstance(preset, str) or preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(repr(p) for p in PRESETS)}, got {preset!r}")
+    base_params, base_cab, default_seed = globals()["preset"](preset)
+    seed = default_seed if seed is None else seed
     if isinstance(seed, bool | np.bool_) or not isinstance(seed, int | np.integer) or seed < 0:
         raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
     if params is not None and not isinstance(params, RideModelParams):
         raise ValueError(f"params must be a RideModelParams, got {type(params).__name__}")
+    if cab is not None and not isinstance(cab, CabParams):
+        raise ValueError(f"cab must be a CabParams, got {type(cab).__name__}")
+    if cab is not None and base_cab is None:
+        raise ValueError(f"cab parameters were given with preset {preset!r}, which has no cab: use preset='cab'")
     named = {"terrain_class": terrain_class, "speed_mps": speed_mps, "imu_point_m": imu_point_m}
     named["cab_point_m"] = cab_point_m
     overrides.update({k: v for k, v in named.items() if v is not None})
     unknown = sorted(set(overrides) - {f.name for f in fields(RideModelParams)})
     if unknown:
         raise TypeError(f"synthetic() got unknown keyword argument(s): {', '.join(unknown)}")
-    base = RideModelParams() if params is None else params
+    base = base_params if params is None else params
     if overrides.get("terrain_class", base.terrain_class) != base.terrain_class and "terrain_gd_n0_m3" not in overrides:
         overrides["terrain_gd_n0_m3"] = None
     p = replace(base, **overrides)
+    cab_params = base_cab if cab is None else cab
     model = RideModel(p)
+    cab_model = None if cab_params is None else CabModel(cab_params, body_cog_m=p.cog_m)
 
     dt = 1.0 / rate_hz
     n_out = math.floor(duration_s * rate_hz + 1e-9) + 1
@@ -408,7 +482,7 @@ def synthetic(
             f"rate_hz must exceed twice the highest lug harmonic ({p.lug_harmonics} × {f_lug:g} Hz), got {rate_hz!r}"
         )
     freqs, zetas = model.natural_frequencies_hz(), model.damping_ratios()
-    decay = min(2.0 * np.pi * freqs[m] * zetas[m] for m in freqs)  # 1/s, of the slowest-decaying mode
+    decay = min(2.0 * np.pi * freqs[m] * zetas[m] for m in freqs)  # 1/s, of the slowest-decaying body mode
     warm_s = min(8.0 / decay, 30.0) if decay > 0 else 30.0  # eight time constants of the slowest mode
     n_warm = math.ceil(warm_s * rate_hz)
     n = n_warm + n_out
@@ -416,7 +490,8 @@ def synthetic(
 
     u, du = ground_under_tyres(t_all, p, seed, x0_m=v * warm_s)  # x from where the warm-up starts
 
-    q, dq, ddq = (a[n_warm:] for a in model.simulate(dt, u, du))
+    q_all, dq_all, ddq_all = model.simulate(dt, u, du)
+    q, dq, ddq = q_all[n_warm:], dq_all[n_warm:], ddq_all[n_warm:]
     t = t_all[n_warm:]
     # The tyres can only push: where a tyre's load would go negative the wheel would leave the ground, which the
     # linear model does not represent. Report how often that happens.
@@ -438,12 +513,15 @@ def synthetic(
     sr, cr, sp, cp = np.sin(roll), np.cos(roll), np.sin(pitch), np.cos(pitch)
     omega = np.column_stack([droll, dpitch * cr, -dpitch * sr])
     alpha = np.column_stack([ddroll, ddpitch * cr - dpitch * droll * sr, -ddpitch * sr - dpitch * droll * cr])
-    up = np.column_stack([-sp, sr * cp, cr * cp])
+    up_g = (G_MPS2 + ddq[:, [0]]) * np.column_stack([-sp, sr * cp, cr * cp])  # specific force at G, body axes
     r = np.asarray(p.imu_point_m) - np.asarray(p.cog_m)
-    accel = np.cross(alpha, r) + np.cross(omega, np.cross(omega, r)) + (G_MPS2 + ddq[:, [0]]) * up
+    accel = np.cross(alpha, r) + np.cross(omega, np.cross(omega, r)) + up_g
+    t = t - t[0]
+    body = {"t": t, "omega": omega, "accel": accel, "roll": roll, "pitch": pitch}
 
     meta = asdict(p)
     meta.update(
+        preset=preset,
         seed=int(seed),
         terrain_class=p.terrain_class,
         gd_n0_m3=p.gd_n0_m3,
@@ -451,6 +529,7 @@ def synthetic(
         duration_s=float(duration_s),
         g_mps2=G_MPS2,
         tyre_damping_nspm=model.c,
+        tyre_contact_lengths_m=list(model.contact_lengths_m()) if p.tyre_enveloping else None,
         lug_frequency_hz=f_lug,
         natural_frequencies_hz=freqs,
         damping_ratios=zetas,
@@ -459,9 +538,38 @@ def synthetic(
         warmup_s=n_warm * dt,
         min_tyre_load_ratio=float(load_ratio.min()),
         tyre_lift_off_fraction=lift,
+        body=body,
+        cab=None,
     )
+    if cab_model is not None:
+        # the cab starts at rest on the body eight of its own (shorter) time constants before the ride
+        cab_decay = 2.0 * np.pi * min(cab_model.natural_frequencies_hz().values()) * cab_params.mount_damping_ratio
+        n_cab = n_warm - min(math.ceil(min(8.0 / cab_decay, 30.0) * rate_hz), n_warm) if cab_decay > 0 else 0
+        xb = np.hstack([q_all[n_cab:], dq_all[n_cab:]])
+        sim = cab_model.simulate(model, dt, u[n_cab:], du[n_cab:], xb, ddq_all[n_cab:])
+        x, dx, ddx = (a[n_warm - n_cab :] for a in sim)
+        omega, accel, roll, pitch = cab_model.kinematics(
+            p.imu_point_m, body["roll"], body["pitch"], body["omega"], alpha, up_g, x, dx, ddx
+        )
+        defl = cab_model.mount_deflection_m(x)
+        travel = cab_params.mount_travel_m
+        snub = float(np.mean(np.any(np.abs(defl) > travel, axis=(1, 2))))
+        meta["cab"] = dict(
+            asdict(cab_params),
+            natural_frequencies_hz=cab_model.natural_frequencies_hz(),
+            damping_ratios=cab_model.damping_ratios(),
+            static_mount_deflection_m=cab_model.static_mount_deflection_m().tolist(),
+            max_mount_deflection_m=np.max(np.abs(defl), axis=(0, 1)).tolist(),  # x, y, z over every mount
+            snubber_contact_fraction=snub,
+        )
+        if snub > LIFT_OFF_WARNING_FRACTION:
+            warnings.append(
+                f"synthetic: a cab mount would pass its {1e3 * travel:g} mm travel to the snubber in "
+                f"{100 * snub:.1f} % of the samples (the linear mount does not represent the snubber)"
+            )
+    where = f"{preset}, " if preset != "cab" else ""
     return Ride(
-        t=t - t[0],
+        t=t,
         omega=omega,
         accel=accel,
         imu_point_m=np.asarray(p.imu_point_m),
@@ -469,7 +577,7 @@ def synthetic(
         pitch=pitch,
         cab_point_m=np.asarray(p.cab_point_m),
         warnings=warnings,
-        source=f"synthetic(seed={seed}, class={p.terrain_class}, {v:.1f} m/s, {duration_s:g} s)",
+        source=f"synthetic({where}seed={seed}, class={p.terrain_class}, {v:.1f} m/s, {duration_s:g} s)",
         meta=meta,
     )
 
@@ -482,8 +590,10 @@ def ground_under_tyres(
 
     The terrain is drawn (from ``seed``) on a fixed 2 cm grid, one period long enough for max(x) plus a wheelbase
     and for the band's longest wave, so it does not depend on how t_s is sampled; periodic cubic splines of its
-    heights and of its exact slopes carry it to the wheels. The lug profile is added at its own phase per tyre.
-    Standing still (speed 0), the ground under the tyres does not change and the lugs do not pass: all zero.
+    heights and of its exact slopes carry it to the wheels. With ``tyre_enveloping`` each axle's wheels follow the
+    ground averaged over their contact length (:meth:`RideModel.contact_lengths_m`). The lug profile is added at its
+    own phase per tyre. Standing still (speed 0), the ground under the tyres does not change and the lugs do not
+    pass: all zero.
     """
     p = RideModelParams() if params is None else params
     t = np.asarray(t_s, dtype=float)
@@ -508,20 +618,29 @@ def ground_under_tyres(
         p.track_m,
         p.long_wave_correlation,
     )
-    grid = _heights(spec, n_grid, PROFILE_DX_M, 0.0, slope=True)  # [height, slope] × [left, right] × grid
     knots = PROFILE_DX_M * np.arange(n_grid + 1)
-    closed = np.concatenate([grid, grid[..., :1]], axis=-1)
-    height = scipy.interpolate.CubicSpline(knots, closed[0], axis=-1, bc_type="periodic")
-    slope = scipy.interpolate.CubicSpline(knots, closed[1], axis=-1, bc_type="periodic")
-    xf = x + p.wheelbase_m
-    u[:] = np.vstack([height(xf), height(x)]).T
-    du[:] = v * np.vstack([slope(xf), slope(x)]).T
+    nk = np.fft.rfftfreq(n_grid, PROFILE_DX_M)
+    lengths = RideModel(p).contact_lengths_m() if p.tyre_enveloping else (0.0, 0.0)
+    for cols, x_axle, length_m in (((0, 1), x + p.wheelbase_m, lengths[0]), ((2, 3), x, lengths[1])):
+        # The tyre's enveloping: the wheel follows the ground averaged over its contact length L, a moving average
+        # whose transfer is sin(πnL)/(πnL) (zero phase, centred on the contact). L = 0 is the point contact.
+        envelope = np.sinc(nk * length_m)
+        grid = _heights(spec * envelope, n_grid, PROFILE_DX_M, 0.0, slope=True)  # [height, slope] × [L, R] × grid
+        closed = np.concatenate([grid, grid[..., :1]], axis=-1)
+        height = scipy.interpolate.CubicSpline(knots, closed[0], axis=-1, bc_type="periodic")
+        slope = scipy.interpolate.CubicSpline(knots, closed[1], axis=-1, bc_type="periodic")
+        u[:, cols] = height(x_axle).T
+        du[:, cols] = v * slope(x_axle).T
     # The same lug profile under every tyre, shifted by its own random phase (the wheels are not in step).
     f_lug = p.lug_frequency_hz
     phase = rng.uniform(0.0, 2.0 * np.pi, size=4)
+    if p.lug_amplitude_m == 0:
+        return u, du
+    z1 = np.exp(1j * (2.0 * np.pi * f_lug * t[:, None] + phase[None, :]))  # harmonic h is z1^h
+    z = np.ones_like(z1)
     for h in range(1, p.lug_harmonics + 1):
+        z *= z1
         amp = p.lug_amplitude_m * p.lug_harmonic_ratio ** (h - 1)
-        arg = 2.0 * np.pi * h * f_lug * t[:, None] + h * phase[None, :]
-        u += amp * np.cos(arg)
-        du -= amp * 2.0 * np.pi * h * f_lug * np.sin(arg)
+        u += amp * z.real
+        du -= amp * 2.0 * np.pi * h * f_lug * z.imag
     return u, du
