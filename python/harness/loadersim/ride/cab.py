@@ -38,8 +38,8 @@ CAB_DOFS = ("surge", "sway", "bounce", "roll", "pitch", "yaw")  # ξ then ρ, bo
 @dataclass(frozen=True)
 class CabParams:
     """The cab and its mounts, SI units; points in the loader frame L (origin at the rear-axle centre, x forward,
-    y left, z up). The defaults are a ~1 t ROPS cab on four rubber mounts (docs/ride-model.md §3, where three of
-    them are marked tuned)."""
+    y left, z up). The defaults are a ~1 t ROPS cab on four rubber mounts (docs/ride-model.md §3.2, where two of
+    them are marked tuned; the cab layer's third tuned parameter, the lug amplitude, is the body's)."""
 
     mass_kg: float = 1000.0  # cab with ROPS, glazing, seat and operator
     inertia_kgm2: tuple[float, float, float] = (430.0, 480.0, 380.0)  # about its mass centre: roll, pitch, yaw

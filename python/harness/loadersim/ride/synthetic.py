@@ -1,7 +1,8 @@
-"""A synthetic wheel-loader ride: a rigid body on four tyres, driven over an ISO 8608 terrain.
+"""A synthetic wheel-loader ride: the cab on its mounts (ride/cab.py) on a rigid body on four tyres, driven over an
+ISO 8608 terrain; preset "body" is the body alone.
 
 docs/ride-model.md derives the model, gives the source or the reason for every default, and the calibration
-against the paper's measured ride (§4). In short:
+against the paper's measured ride (§4) and its power finding. In short (the body; the cab is in ride/cab.py):
 
 - **Body.** The loader's front and rear frames, locked together by the articulation joint when driving straight,
   are one rigid body. About its static equilibrium it has three degrees of freedom: bounce ``z`` of the mass
@@ -10,8 +11,9 @@ against the paper's measured ride (§4). In short:
 - **Axles.** The front axle is rigid with the body. The rear axle swings in roll about a longitudinal pin at its
   centre (the origin of the loader frame L), so its roll ``ψ`` is a fourth degree of freedom. The pin passes no
   moment about x, so the body's roll is carried by the front tyres alone.
-- **Tyres.** Each is a vertical spring and a viscous damper between the ground under it and its wheel (point
-  contact, always in contact: the Ride's meta reports how often a tyre would have to pull, and its warnings say
+- **Tyres.** Each is a vertical spring and a viscous damper between the ground under it and its wheel (the
+  ground averaged over the tyre's contact length with ``tyre_enveloping``, else a point contact; always in
+  contact: the Ride's meta reports how often a tyre would have to pull, and its warnings say
   so when that exceeds 1 % of the drive). Only vertical forces act, so G has no horizontal acceleration and the
   body turns about axes through G.
 - **Ground.** Left and right tracks of an ISO 8608 profile (class ``terrain_class``), correlated as on an
@@ -24,7 +26,8 @@ against the paper's measured ride (§4). In short:
 - **Outputs.** Kinematically exact for the model's attitude, so the returned Ride is self-consistent: roll and
   pitch are Z-Y-X Euler angles with zero yaw (the convention of :meth:`Ride.attitude`), ω is the body rate of
   that attitude, and the specific force at P1 is f = α × r + ω × (ω × r) + Rᵀ·(g + z̈)·e_z, r = P1 − G, in body
-  axes (so it reads (0, 0, +g) at rest).
+  axes (so it reads (0, 0, +g) at rest). With the cab (the default preset) the Ride's ω, f at P1, roll and pitch
+  are the cab's, exact for its pose on the body, and the body's own are kept in ``meta["body"]``.
 """
 
 from __future__ import annotations
@@ -72,9 +75,11 @@ class RideModelParams:
     x forward, y left, z up).
 
     The defaults describe an empty ~17 t ZL50-class wheel loader on 23.5-25 tyres driving at 1.5 m/s over an
-    undulating class-F site. docs/ride-model.md gives the reason for each value, and names the four that were tuned
-    so that the default drive reproduces the paper's measured angle ranges (§4): terrain_gd_n0_m3, waviness,
-    long_wave_correlation and speed_mps. With them the model is calibrated, not predictive.
+    undulating class-F site. docs/ride-model.md gives the reason and range of each value, and names the four that
+    were tuned so that the body-only drive reproduced the paper's measured angle ranges (§4): terrain_gd_n0_m3,
+    waviness, long_wave_correlation and speed_mps (the first and third re-tuned with the cab layer), and
+    lug_amplitude_m, tuned as one of the cab layer's three (§5). With them the model is calibrated, not
+    predictive. BODY_PRESET_PARAMS holds the body-only preset's values.
     """
 
     # ---- body ----------------------------------------------------------------------------------------------------
