@@ -859,4 +859,81 @@ PYBIND11_MODULE(_core, mod) {
         out["supply_power"] = power;
         return out;
       });
+
+  mod.def(
+      "simulate_batch",
+      [](const MechanismParams& mp, const HydraulicParams& hp, const ControllerParams& cp, const SupervisorParams& supp,
+         const SimulationParams& simp, const std::vector<PlantTruth>& truths, const std::vector<SensorParams>& sensors,
+         const std::vector<std::uint64_t>& seeds, const Array& s_ref, const Array& sd, const Array& sdd) {
+        const std::size_t m = truths.size();
+        if (sensors.size() != m || seeds.size() != m)
+          throw py::value_error("truths, sensors and seeds must have the same length");
+        const py::ssize_t n = count(s_ref);
+        const double* r = rows(s_ref, n, 2, "s_ref");
+        const double* rd = rows(sd, n, 2, "s_ref_dot");
+        const double* rdd = rows(sdd, n, 2, "s_ref_ddot");
+        std::vector<SystemParams> systems(m);
+        for (std::size_t i = 0; i < m; ++i) {
+          systems[i].mechanism = mp;
+          systems[i].hydraulics = hp;
+          systems[i].truth = truths[i];
+          systems[i].controller = cp;
+          systems[i].sensors = sensors[i];
+          systems[i].simulation = simp;
+          systems[i].simulation.seed = seeds[i];
+          systems[i].supervisor = supp;
+        }
+        std::vector<SimulationSummary> sum(m);
+        std::vector<Status> st(m);
+        std::vector<ConfigError> err(m);
+        {
+          py::gil_scoped_release release;
+          simulate_batch(systems.data(), static_cast<int>(m), static_cast<int>(n), r, rd, rdd, sum.data(), st.data(),
+                         err.data());
+        }
+        const auto mm = static_cast<py::ssize_t>(m);
+        Array rms({mm, py::ssize_t(2)}), mx({mm, py::ssize_t(2)}), srms({mm, py::ssize_t(2)}), smx({mm, py::ssize_t(2)}),
+            peak(mm), power(mm);
+        py::array_t<std::int32_t> engaged(mm), failed(mm);
+        py::array_t<std::uint32_t> faults(mm);
+        py::list status, final_state, error;
+        for (std::size_t i = 0; i < m; ++i) {
+          const SimulationSummary& u = sum[i];
+          const Vector2 e = u.tracking_rms_m();
+          rms.mutable_data()[2 * i] = e(0), rms.mutable_data()[2 * i + 1] = e(1);
+          mx.mutable_data()[2 * i] = u.tracking_max_m(0), mx.mutable_data()[2 * i + 1] = u.tracking_max_m(1);
+          const Vector2 es = u.servo_rms_m();
+          srms.mutable_data()[2 * i] = es(0), srms.mutable_data()[2 * i + 1] = es(1);
+          smx.mutable_data()[2 * i] = u.servo_max_m(0), smx.mutable_data()[2 * i + 1] = u.servo_max_m(1);
+          peak.mutable_data()[i] = u.peak_pressure_pa;
+          power.mutable_data()[i] = u.mean_supply_power_w();
+          engaged.mutable_data()[i] = u.engaged_samples;
+          failed.mutable_data()[i] = u.failed_at;
+          faults.mutable_data()[i] = u.report.faults;
+          status.append(std::string(to_string(st[i])));
+          final_state.append(std::string(to_string(u.report.state)));
+          if (err[i]) error.append(err[i].what());
+          else error.append(py::none());
+        }
+        py::dict out;
+        out["tracking_rms_m"] = rms;
+        out["tracking_max_m"] = mx;
+        out["servo_rms_m"] = srms;
+        out["servo_max_m"] = smx;
+        out["peak_pressure_pa"] = peak;
+        out["mean_supply_power_w"] = power;
+        out["engaged_samples"] = engaged;
+        out["failed_at"] = failed;
+        out["faults"] = faults;
+        out["status"] = status;
+        out["final_state"] = final_state;
+        out["error"] = error;
+        return out;
+      },
+      py::arg("mechanism"), py::arg("hydraulics"), py::arg("controller"), py::arg("supervisor"), py::arg("simulation"),
+      py::arg("truths"), py::arg("sensors"), py::arg("seeds"), py::arg("s_ref"), py::arg("s_ref_dot"),
+      py::arg("s_ref_ddot"),
+      "A batch of closed-loop runs on one reference (n, 2) each, run i with truths[i], sensors[i] and noise seed "
+      "seeds[i], kept as their reduced figures (C++ simulate_batch; the GIL is released for the whole batch). "
+      "Returns a dict of arrays, one row per run.");
 }

@@ -243,3 +243,97 @@ TEST(Controller, RefusesNonFiniteInputAndValidatesItsGains) {
 
 }  // namespace
 }  // namespace loadersim::test
+
+namespace loadersim::test {
+namespace {
+
+// The summary's figures, reduced inside the loop, equal the same figures computed from the full log of the same
+// run (two formulations); a batch gives each run exactly what the run alone gives, and a truth or an offset that
+// differs changes its figures.
+TEST(ClosedLoop, SummaryFiguresEqualTheLogsAndABatchEqualsItsRuns) {
+  const Simulator sim = make_sim(true);
+  const double dt = sim.controller().dt_s();
+  const int n = 3000;
+  const Reference r = sine(n, dt, 2.0, 0.01, 0.008);
+  std::vector<double> s(2 * n), p(4 * n), power(n);
+  std::vector<std::uint8_t> state(n);
+  SimulationLog log;
+  log.s = s.data();
+  log.pressure = p.data();
+  log.supply_power = power.data();
+  log.state = state.data();
+  SimulationSummary sum;
+  ASSERT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), log, nullptr, Scenario{}, &sum), Status::kOk);
+  double sq[2] = {0, 0}, mx[2] = {0, 0}, peak = 0, energy = 0;
+  int engaged = 0;
+  for (int k = 0; k < n; ++k) {
+    if (state[k] == static_cast<std::uint8_t>(MotionState::kEngaged)) {
+      ++engaged;
+      for (int i = 0; i < 2; ++i) {
+        const double e = s[2 * k + i] - r.s[2 * k + i];
+        sq[i] += e * e;
+        mx[i] = std::max(mx[i], std::abs(e));
+      }
+    }
+    for (int j = 0; j < 4; ++j) peak = std::max(peak, p[4 * k + j]);
+    energy += power[k] * dt;
+  }
+  EXPECT_EQ(sum.samples, n);
+  EXPECT_EQ(sum.engaged_samples, engaged);
+  EXPECT_GT(engaged, n / 2);
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(sum.tracking_rms_m()(i), std::sqrt(sq[i] / engaged));
+    EXPECT_DOUBLE_EQ(sum.tracking_max_m(i), mx[i]);
+  }
+  EXPECT_DOUBLE_EQ(sum.peak_pressure_pa, peak);
+  EXPECT_NEAR(sum.mean_supply_power_w(), energy / (n * dt), 1e-9 * std::abs(energy / (n * dt)));
+
+  // a batch of three: the default system, a heavier plant, an offset transducer
+  SystemParams base;
+  std::vector<SystemParams> systems(3, base);
+  systems[1].truth.payload = 1.2;
+  systems[2].sensors.displacement_offset_m = Vector2(3e-4, -2e-4);
+  std::vector<SimulationSummary> sums(3);
+  std::vector<Status> st(3);
+  std::vector<ConfigError> err(3);
+  simulate_batch(systems.data(), 3, n, r.s.data(), r.sd.data(), r.sdd.data(), sums.data(), st.data(), err.data());
+  for (int i = 0; i < 3; ++i) {
+    ASSERT_FALSE(err[i]) << err[i].what();
+    EXPECT_EQ(st[i], Status::kOk);
+    Simulator one;
+    ASSERT_TRUE(one.configure(systems[i]).ok());
+    SimulationSummary alone;
+    Scenario where_read;
+    where_read.start_where_read = true;
+    ASSERT_EQ(simulate(one, n, r.s.data(), r.sd.data(), r.sdd.data(), SimulationLog{}, nullptr, where_read, &alone),
+              Status::kOk);
+    EXPECT_EQ(sums[i].tracking_sq_sum_m2, alone.tracking_sq_sum_m2);
+    EXPECT_EQ(sums[i].peak_pressure_pa, alone.peak_pressure_pa);
+    EXPECT_EQ(sums[i].supply_energy_j, alone.supply_energy_j);
+  }
+  EXPECT_NE(sums[1].tracking_sq_sum_m2, sums[0].tracking_sq_sum_m2);
+  // The controller tracks the measured length, so the true one sits off the reference by the offset: the error
+  // becomes e0 − offset, and over whole periods of the sine its mean square grows by the offset's square. (The
+  // batch starts each run where its transducers read the reference, so there is no step at t = 0.)
+  for (int i = 0; i < 2; ++i) {
+    const double off = systems[2].sensors.displacement_offset_m(i);
+    const double expect = std::pow(sums[0].tracking_rms_m()(i), 2) + off * off;
+    EXPECT_NEAR(std::pow(sums[2].tracking_rms_m()(i), 2), expect, 0.05 * expect) << "axis " << i;
+    // the loop's own error leaves the zero error out: as without the offset, but for the 0.3 mm shift of the
+    // operating point
+    EXPECT_NEAR(sums[2].servo_rms_m()(i), sums[0].servo_rms_m()(i), 0.05 * sums[0].servo_rms_m()(i)) << i;
+    EXPECT_EQ(sums[0].servo_rms_m()(i), sums[0].tracking_rms_m()(i));  // no offset: the two are one
+  }
+
+  // a configuration error is reported for its run alone
+  systems[1].truth.payload = -1.0;
+  simulate_batch(systems.data(), 3, n, r.s.data(), r.sd.data(), r.sdd.data(), sums.data(), st.data(), err.data());
+  EXPECT_TRUE(err[1]);
+  EXPECT_NE(err[1].what().find("truth.payload"), std::string::npos) << err[1].what();
+  EXPECT_EQ(sums[1].samples, 0);
+  EXPECT_FALSE(err[0]);
+  EXPECT_EQ(sums[0].samples, n);
+}
+
+}  // namespace
+}  // namespace loadersim::test

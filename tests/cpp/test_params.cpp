@@ -129,5 +129,32 @@ TEST(Params, ARefusedConfigurationLeavesTheModelUnchanged) {
   EXPECT_EQ(m.params().C4.x(), 0.0);
 }
 
+// configure() adopts parameters it validated before from its cache: the model is the one a validation gives
+// (every derived constant equal), a refused set is refused again, and one changed value is validated anew.
+TEST(Params, TheValidationCacheGivesTheValidatedModel) {
+  MechanismParams p = MechanismParams::defaults();
+  p.platform_mass_kg = 437.25;  // a value no other test uses: the first configure validates
+  Mechanism first, second;
+  ASSERT_TRUE(first.configure(p).ok());
+  ASSERT_TRUE(second.configure(p).ok());  // from the cache
+  EXPECT_EQ(first.neutral_lengths(), second.neutral_lengths());
+  EXPECT_EQ(first.workspace_lengths(), second.workspace_lengths());
+  EXPECT_EQ(first.planar().side_b2_ik, second.planar().side_b2_ik);
+  EXPECT_EQ(first.a1(), second.a1());
+  EXPECT_EQ(first.side_pitch(), second.side_pitch());
+  MechanismParams bad = p;
+  bad.workspace_roll_max_rad = 1.2;  // beyond what the four-bar reaches
+  for (int k = 0; k < 2; ++k) {
+    const ConfigError e = second.configure(bad);
+    EXPECT_FALSE(e.ok()) << "attempt " << k;
+    EXPECT_EQ(second.params().workspace_roll_max_rad, p.workspace_roll_max_rad);
+  }
+  MechanismParams wider = p;
+  wider.end_stop_max_m(0) += 0.001;  // one value changed: validated anew
+  ASSERT_TRUE(second.configure(wider).ok());
+  EXPECT_EQ(second.params().end_stop_max_m(0), p.end_stop_max_m(0) + 0.001);
+  EXPECT_EQ(second.workspace_lengths(), first.workspace_lengths());  // the box does not depend on the end stops
+}
+
 }  // namespace
 }  // namespace loadersim::test

@@ -1,5 +1,7 @@
 #include "loadersim/kinematics/dynamics_map.hpp"
 
+#include "lru_cache.hpp"
+
 #include <algorithm>
 #include <array>
 #include <cmath>
@@ -49,24 +51,13 @@ inline void hermite(double t, double& a0, double& a1, double& b0, double& b1) no
 namespace {
 // Tables already built, by the bytes of the mechanism's parameters and the grid: a mechanism configured twice (the
 // plant and the controller's model of a nominal rig; every Simulator of one configuration) shares one table. The
-// last kCached tables are kept (about 0.4 MB each), the least recently used dropped first. Not real-time
-// (configure() only).
-constexpr std::size_t kCached = 32;
-struct CacheEntry {
-  std::shared_ptr<const void> table;
-  std::uint64_t used = 0;
-};
-std::mutex cache_mutex;
-std::uint64_t cache_clock = 0;
-std::map<std::string, CacheEntry>& cache() {
-  static std::map<std::string, CacheEntry> c;
+// last 32 tables are kept (about 0.4 MB each). Not real-time (configure() only).
+detail::LruCache<std::shared_ptr<const void>>& table_cache() {
+  static detail::LruCache<std::shared_ptr<const void>> c(32);
   return c;
 }
 std::string cache_key(const MechanismParams& p, double spacing, double margin) {
-  std::string key(reinterpret_cast<const char*>(&p), sizeof p);
-  key.append(reinterpret_cast<const char*>(&spacing), sizeof spacing);
-  key.append(reinterpret_cast<const char*>(&margin), sizeof margin);
-  return key;
+  return detail::key_bytes(p) + detail::key_bytes(spacing) + detail::key_bytes(margin);
 }
 }  // namespace
 
@@ -75,14 +66,9 @@ ConfigError DynamicsMap::configure(const Mechanism& mech, double spacing, double
     return {"dynamics_map.spacing_m", "must be in (0.1 mm, 100 mm)"};
   if (!(std::isfinite(margin) && margin >= 0 && margin < 0.1)) return {"dynamics_map.margin_m", "must be in [0, 100 mm)"};
   const std::string key = cache_key(mech.params(), spacing, margin);
-  {
-    std::lock_guard<std::mutex> lock(cache_mutex);
-    const auto it = cache().find(key);
-    if (it != cache().end()) {
-      it->second.used = ++cache_clock;
-      table_ = std::static_pointer_cast<const Table>(it->second.table);
-      return {};
-    }
+  if (std::shared_ptr<const void> hit; table_cache().find(key, &hit)) {
+    table_ = std::static_pointer_cast<const Table>(hit);
+    return {};
   }
   const MechanismParams& p = mech.params();
   const double lo1 = p.end_stop_min_m(0) - margin, hi1 = p.end_stop_max_m(0) + margin;
@@ -129,11 +115,7 @@ ConfigError DynamicsMap::configure(const Mechanism& mech, double spacing, double
   t->cell_ok = std::move(cells);
   t->n1 = n1, t->n4 = n4, t->s1_0 = lo1, t->s4_0 = lo4, t->h1 = h1, t->h4 = h4;
   table_ = std::move(t);
-  std::lock_guard<std::mutex> lock(cache_mutex);
-  auto& c = cache();
-  while (c.size() >= kCached)
-    c.erase(std::min_element(c.begin(), c.end(), [](const auto& a, const auto& b) { return a.second.used < b.second.used; }));
-  c[key] = CacheEntry{std::static_pointer_cast<const void>(table_), ++cache_clock};
+  table_cache().insert(key, std::static_pointer_cast<const void>(table_));
   return {};
 }
 

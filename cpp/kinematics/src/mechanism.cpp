@@ -15,8 +15,10 @@
 #include <cmath>
 #include <limits>
 #include <sstream>
+#include <string>
 
 #include "loadersim/kinematics/jet.hpp"
+#include "lru_cache.hpp"
 #include "loadersim/kinematics/oracle.hpp"
 
 namespace loadersim {
@@ -818,7 +820,29 @@ Mechanism::Mechanism() {
   (void)e;  // the defaults are valid (tests/cpp/test_params.cpp checks it)
 }
 
+namespace {
+// Models already validated, by the bytes of their parameters. Validation samples the workspace and the stroke box
+// (~6 ms); a Simulator configures several mechanisms from one description (the nominal one, the controller's
+// model, the supervisor's, the plant's), and a Monte-Carlo batch configures thousands that share a geometry. A
+// hit returns the very model a validation gives (a copy: the parameters are the key), so the cache changes
+// nothing but time. The last 64 are kept.
+detail::LruCache<Mechanism>& mechanism_cache() {
+  static detail::LruCache<Mechanism> c(64);
+  return c;
+}
+}  // namespace
+
 ConfigError Mechanism::configure(const MechanismParams& p) {
+  const std::string key = detail::key_bytes(p);
+  if (mechanism_cache().find(key, this)) return {};
+  Mechanism m(Unconfigured{});
+  if (ConfigError e = m.validate_and_adopt(p)) return e;
+  mechanism_cache().insert(key, m);
+  *this = m;
+  return {};
+}
+
+ConfigError Mechanism::validate_and_adopt(const MechanismParams& p) {
   // ---- finite numbers ----
   const std::pair<const char*, const Eigen::Vector3d*> points[] = {
       {"A1", &p.A1}, {"B1", &p.B1}, {"A2", &p.A2}, {"A3", &p.A3},

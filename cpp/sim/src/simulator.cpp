@@ -2,6 +2,7 @@
 
 #include "loadersim/sim/random.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 
@@ -75,7 +76,9 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
   Rng rng{sim.params().seed};
-  const Vector2 s0 = sc.start == MotionState::kEngaged ? Vector2(s_ref[0], s_ref[1]) : sup.park_lengths();
+  const Vector2 s0 = sc.start != MotionState::kEngaged ? sup.park_lengths()
+                     : sc.start_where_read       ? Vector2(Vector2(s_ref[0], s_ref[1]) - sp.displacement_offset_m)
+                                                 : Vector2(s_ref[0], s_ref[1]);
   PlantState x;
   const Status st0 = plant.rest_state(s0, x);  // not real-time, once before the loop
   if (st0 != Status::kOk) {
@@ -86,12 +89,15 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   PlantInputs pin;
   pin.valve = x.segment<2>(state::kSpool);  // the valve starts where the rest state holds it
   ServoState servo;
-  servo_reset(sup, servo, sc.start, s0);
+  // the controller starts from what its transducers read (noise aside), not from the true lengths
+  servo_reset(sup, servo, sc.start, Vector2(s0 + sp.displacement_offset_m));
   ServoInputs sin;
   ServoOutputs sout;
   MechanismData scratch, pose;
   double stuck_value = 0.0;
   Status result = Status::kOk;
+  SimulationSummary acc;  // the reduced figures, kept whether or not the caller asked for them
+  acc.dt_s = dt;
   for (int k = 0; k < n; ++k) {
     if (k == sc.supply_lost_at) pin.supply_on = false;
     // measure
@@ -134,6 +140,20 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       if (sp_st != Status::kOk) break;  // the plant cannot go on; a controller failure is held by the supervisor
     }
     pin.valve = sout.controller.valve;
+    ++acc.samples;
+    if (servo.report.state == MotionState::kEngaged) {
+      ++acc.engaged_samples;
+      for (int i = 0; i < 2; ++i) {
+        const double e = x(state::kS + i) - s_ref[2 * k + i];
+        acc.tracking_sq_sum_m2(i) += e * e;
+        acc.tracking_max_m(i) = std::max(acc.tracking_max_m(i), std::abs(e));
+        const double es = e + sp.displacement_offset_m(i);
+        acc.servo_sq_sum_m2(i) += es * es;
+        acc.servo_max_m(i) = std::max(acc.servo_max_m(i), std::abs(es));
+      }
+    }
+    acc.peak_pressure_pa = std::max(acc.peak_pressure_pa, x.segment<4>(state::kP).maxCoeff());
+    acc.supply_energy_j += pdata.supply_power_w * dt;
     if (log.s) for (int i = 0; i < 2; ++i) log.s[2 * k + i] = x(state::kS + i);
     if (log.s_dot) for (int i = 0; i < 2; ++i) log.s_dot[2 * k + i] = x(state::kSDot + i);
     if (log.s_measured) for (int i = 0; i < 2; ++i) log.s_measured[2 * k + i] = cin.s_meas(i);
@@ -154,10 +174,40 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     }
   }
   if (summary) {
-    summary->report = servo.report;
-    summary->failed_at = failed_at ? *failed_at : -1;
+    acc.report = servo.report;
+    acc.failed_at = failed_at ? *failed_at : -1;
+    *summary = acc;
   }
   return result;
+}
+
+Vector2 SimulationSummary::tracking_rms_m() const noexcept {
+  if (engaged_samples <= 0) return Vector2::Constant(std::numeric_limits<double>::quiet_NaN());
+  return (tracking_sq_sum_m2 / static_cast<double>(engaged_samples)).cwiseSqrt();
+}
+
+Vector2 SimulationSummary::servo_rms_m() const noexcept {
+  if (engaged_samples <= 0) return Vector2::Constant(std::numeric_limits<double>::quiet_NaN());
+  return (servo_sq_sum_m2 / static_cast<double>(engaged_samples)).cwiseSqrt();
+}
+
+double SimulationSummary::mean_supply_power_w() const noexcept {
+  return samples > 0 && dt_s > 0 ? supply_energy_j / (samples * dt_s) : std::numeric_limits<double>::quiet_NaN();
+}
+
+void simulate_batch(const SystemParams* systems, int count, int n, const double* s_ref, const double* s_ref_dot,
+                    const double* s_ref_ddot, SimulationSummary* summaries, Status* statuses, ConfigError* errors) {
+  Simulator sim;
+  for (int i = 0; i < count; ++i) {
+    summaries[i] = SimulationSummary{};
+    errors[i] = sim.configure(systems[i]);
+    statuses[i] = Status::kOk;
+    if (errors[i]) continue;
+    int failed = -1;
+    Scenario sc;
+    sc.start_where_read = true;
+    statuses[i] = simulate(sim, n, s_ref, s_ref_dot, s_ref_ddot, SimulationLog{}, &failed, sc, &summaries[i]);
+  }
 }
 
 }  // namespace loadersim

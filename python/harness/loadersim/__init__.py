@@ -13,6 +13,17 @@ from .planner import Plan, Reference, StudyResult, plan, study
 from .settings import Config, PlanSettings
 from .simulator import SimulationResult, Simulator
 
+
+def montecarlo(cfg, n, duration_s, *, seed=0, client=None, batch_size=None, workers=2, reference=None):
+    """Monte-Carlo robustness over random true plants on dask.distributed: :func:`loadersim.harness.montecarlo`
+    (imported here on first use, so that ``import loadersim`` does not load the harness)."""
+    from .harness.montecarlo import montecarlo as _mc
+
+    return _mc(
+        cfg, n, duration_s, seed=seed, client=client, batch_size=batch_size, workers=workers, reference=reference
+    )
+
+
 __all__ = [
     "Config",
     "ConfigFileError",
@@ -26,6 +37,7 @@ __all__ = [
     "Simulator",
     "StudyResult",
     "__version__",
+    "montecarlo",
     "plan",
     "ride",
     "study",

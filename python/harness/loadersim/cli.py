@@ -218,6 +218,43 @@ def cmd_bandwidth(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_montecarlo(args: argparse.Namespace) -> int:
+    """Monte-Carlo robustness over random true plants on dask.distributed (docs/controller.md)."""
+    from .harness.montecarlo import FIGURES, montecarlo
+
+    cfg = _config(args)
+    client = None
+    if args.scheduler:
+        from distributed import Client
+
+        client = Client(args.scheduler)
+    try:
+        r = montecarlo(
+            cfg, args.n, args.duration, seed=args.seed, client=client, batch_size=args.batch_size, workers=args.workers
+        )
+    finally:
+        if client is not None:
+            client.close()
+    files = r.write(args.out)
+    print(f"{args.n} true plants × {args.duration:g} s ({r.reference_source}); seed {args.seed}")
+    print(f"{'figure':<20}" + "".join(f"{'p' + str(q):>10}" for q in (5, 50, 95, 99)))
+    pct = r.percentiles()
+    for k in FIGURES:
+        print(f"{k:<20}" + "".join(f"{pct[k][q]:>10.4g}" for q in (5, 50, 95, 99)))
+    bad = r.faulted()
+    print(f"runs with a fault, not ENGAGED at the end or not run: {len(bad)} of {args.n}")
+    for w in r.worst("tracking_rms_mm_4", 3):
+        print(
+            f"  worst actuator-4 tracking: run {w['run']}: {w['tracking_rms_mm_4']:.3f} mm RMS at payload "
+            f"{w['payload']:.3f}, βe {w['bulk_modulus']:.3f}, valve gain {w['valve_gain']:.3f}, friction "
+            f"{w['friction']:.2f}, offsets {1e3 * w['displacement_offset_m'][0]:+.3f}/"
+            f"{1e3 * w['displacement_offset_m'][1]:+.3f} mm"
+        )
+    print(f"{r.timings['runs_s']:.1f} s in the runs, {r.timings['total_s']:.1f} s in all")
+    print("wrote " + ", ".join(str(f) for f in files.values()))
+    return 0
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
@@ -282,6 +319,19 @@ def build_parser() -> argparse.ArgumentParser:
         "--check", action="store_true", help="evaluate the configuration's gains over the grid, without a search"
     )
     tn.set_defaults(func=cmd_tune)
+    mc = sub.add_parser(
+        "montecarlo", help="run the default drive on N random true plants (dask.distributed) and report the spread"
+    )
+    mc.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    mc.add_argument("--gains", help="a gain file laid over the config")
+    mc.add_argument("--n", type=int, default=1000, help="runs (default 1000)")
+    mc.add_argument("--duration", type=float, default=30.0, help="seconds of the default drive per run (default 30)")
+    mc.add_argument("--seed", type=int, default=0, help="seed of the draws (default 0); the table depends on it alone")
+    mc.add_argument("--scheduler", help="address of a running dask scheduler (default: a LocalCluster)")
+    mc.add_argument("--workers", type=int, default=2, help="LocalCluster worker processes (default 2)")
+    mc.add_argument("--batch-size", type=int, help="runs per task (default: four tasks per worker)")
+    mc.add_argument("--out", default="out/montecarlo", help="output folder (default: out/montecarlo)")
+    mc.set_defaults(func=cmd_montecarlo)
     return parser
 
 

@@ -46,6 +46,8 @@ class Mechanism {
   /// Validates `params` and, if they are acceptable, replaces this model with them.
   /// NOT real-time safe (builds messages, samples the workspace). On error the model is left unchanged and
   /// the returned error names the TOML field (e.g. "mechanism.points.C4") and what is wrong with it.
+  /// Parameters validated before (byte for byte) are adopted from a cache of validated models, without sampling
+  /// again: the same model, sooner.
   ConfigError configure(const MechanismParams& params);
 
   const MechanismParams& params() const noexcept { return params_; }
@@ -75,6 +77,7 @@ class Mechanism {
  private:
   struct Unconfigured {};
   explicit Mechanism(Unconfigured) {}
+  ConfigError validate_and_adopt(const MechanismParams& params);  // configure() without its cache
   MechanismParams params_;
   Planar planar_;
   Vector3 a1_ = Vector3::Zero();

@@ -53,6 +53,8 @@ struct SimulationLog {
 /// Commands and injected faults at given samples (−1: never), for tests and studies.
 struct Scenario {
   MotionState start = MotionState::kEngaged;  // kEngaged: at rest at s_ref[0]; kParked: at park, engage needed
+  bool start_where_read = false;  // kEngaged: at rest where the length transducers read s_ref[0] (the true
+                                  // lengths s_ref[0] − displacement offset), as a loop that has been following
   int engage_at = -1, park_at = -1, off_at = -1, reset_at = -1, hold_at = -1;
   int supply_lost_at = -1;                 // the pump stops
   int sensor_stuck_at = -1, stuck_axis = 0;  // a length reading freezes
@@ -62,10 +64,28 @@ struct Scenario {
   int sensor_nan_at = -1;                  // actuator 1's length reading is NaN from this sample on
 };
 
-/// What a run ends with.
+/// What a run ends with, and its figures reduced in the loop (what a Monte-Carlo sweep keeps without a log).
 struct SimulationSummary {
   SupervisorReport report;
   int failed_at = -1;   // sample of a non-ok status, or −1
+  int samples = 0;      // samples run
+  double dt_s = 0.0;    // their step, s
+  int engaged_samples = 0;                          // samples that ended in ENGAGED
+  Vector2 tracking_sq_sum_m2 = Vector2::Zero();     // Σ (s − s_ref)² over the ENGAGED samples, true lengths, m²
+  Vector2 tracking_max_m = Vector2::Zero();         // max |s − s_ref| over them, m
+  // The same for the loop's own error, s + displacement offset − s_ref: what the controller works on, without the
+  // transducers' noise and quantisation. It differs from the tracking error by the zero error alone.
+  Vector2 servo_sq_sum_m2 = Vector2::Zero();
+  Vector2 servo_max_m = Vector2::Zero();
+  double peak_pressure_pa = 0.0;                    // highest true chamber pressure of any sample, Pa
+  double supply_energy_j = 0.0;                     // Σ supply power · dt, J
+
+  /// RMS tracking error over the ENGAGED samples, m (NaN if there were none).
+  Vector2 tracking_rms_m() const noexcept;
+  /// RMS of the loop's own error over the ENGAGED samples, m (NaN if there were none).
+  Vector2 servo_rms_m() const noexcept;
+  /// Mean power the supply delivered over the samples run, W (NaN if none ran).
+  double mean_supply_power_w() const noexcept;
 };
 
 /// Everything a run is configured from: the rig as described (what the controller's model is built from), the
@@ -109,5 +129,13 @@ class Simulator {
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
                 const SimulationLog& log, int* failed_at, const Scenario& scenario = Scenario{},
                 SimulationSummary* summary = nullptr) noexcept;
+
+/// A batch of closed-loop runs on one reference, kept as their summaries: run i is `systems[i]` (its truth,
+/// sensor offsets and noise seed are what usually differ). Each is configured (not real-time: this allocates) and
+/// run from rest where its transducers read s_ref[0] (Scenario::start_where_read); its loop allocates nothing. On return errors[i] is the run's configuration error:
+/// if set, the run did not happen (statuses[i] kOk, summaries[i] default); if not, statuses[i] is its status (kOk,
+/// or the first non-ok one) and summaries[i] its summary. One call per Monte-Carlo task, so that the GIL is released once for the whole batch.
+void simulate_batch(const SystemParams* systems, int count, int n, const double* s_ref, const double* s_ref_dot,
+                    const double* s_ref_ddot, SimulationSummary* summaries, Status* statuses, ConfigError* errors);
 
 }  // namespace loadersim
