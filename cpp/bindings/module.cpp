@@ -760,7 +760,7 @@ PYBIND11_MODULE(_core, mod) {
              }
              Array s({n, py::ssize_t(2)}), sdot({n, py::ssize_t(2)}), sm({n, py::ssize_t(2)}), force({n, py::ssize_t(2)}),
                  fd({n, py::ssize_t(2)}), fff({n, py::ssize_t(2)}), valve({n, py::ssize_t(2)}), pressure({n, py::ssize_t(4)}), power(n),
-                 flow(n), roll(n), pitch(n), applied({n, py::ssize_t(2)});
+                 flow(n), roll(n), pitch(n), applied({n, py::ssize_t(2)}), pm({n, py::ssize_t(4)}), psm(n);
              py::array_t<std::uint8_t> state(n);
              py::array_t<std::uint32_t> faults(n);
              SimulationLog log;
@@ -772,6 +772,8 @@ PYBIND11_MODULE(_core, mod) {
              log.force_ff = fff.mutable_data();
              log.valve = valve.mutable_data();
              log.pressure = pressure.mutable_data();
+             log.pressure_measured = pm.mutable_data();
+             log.supply_pressure_measured = psm.mutable_data();
              log.supply_power = power.mutable_data();
              log.supply_flow = flow.mutable_data();
              log.roll = roll.mutable_data();
@@ -791,7 +793,8 @@ PYBIND11_MODULE(_core, mod) {
                                    log.valve, log.s_ref_applied})
                    std::fill(p + 2 * failed, p + 2 * n, nan);
                  std::fill(log.pressure + 4 * failed, log.pressure + 4 * n, nan);
-                 for (double* p : {log.supply_power, log.supply_flow, log.roll, log.pitch})
+                 std::fill(log.pressure_measured + 4 * failed, log.pressure_measured + 4 * n, nan);
+                 for (double* p : {log.supply_power, log.supply_flow, log.roll, log.pitch, log.supply_pressure_measured})
                    std::fill(p + failed, p + n, nan);
                }
              }
@@ -804,6 +807,8 @@ PYBIND11_MODULE(_core, mod) {
              out["force_ff"] = fff;
              out["valve"] = valve;
              out["pressure"] = pressure;
+             out["pressure_measured"] = pm;
+             out["supply_pressure_measured"] = psm;
              out["supply_power"] = power;
              out["supply_flow"] = flow;
              out["roll"] = roll;

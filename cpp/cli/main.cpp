@@ -290,13 +290,15 @@ int main(int argc, char** argv) {
       sdd[2 * k + i] = (sd[2 * kp + i] - sd[2 * km + i]) / ((kp - km) * dt);
     }
 
-  std::vector<double> ls(2 * n), lsm(2 * n), lf(2 * n), lfd(2 * n), lv(2 * n), lp(4 * n), lw(n), lr(n), lq(n), la(2 * n);
+  std::vector<double> ls(2 * n), lsm(2 * n), lf(2 * n), lfd(2 * n), lv(2 * n), lp(4 * n), lw(n), lr(n), lq(n), la(2 * n),
+      lpm(4 * n), lps(n);
   std::vector<std::uint8_t> lst(n);
   std::vector<std::uint32_t> lfa(n);
   SimulationLog log;
   log.s = ls.data(), log.s_measured = lsm.data(), log.force = lf.data(), log.force_demand = lfd.data();
   log.valve = lv.data(), log.pressure = lp.data(), log.supply_power = lw.data(), log.roll = lr.data();
   log.pitch = lq.data(), log.s_ref_applied = la.data(), log.state = lst.data(), log.faults = lfa.data();
+  log.pressure_measured = lpm.data(), log.supply_pressure_measured = lps.data();
   int failed = -1;
   SimulationSummary summary;
   const Status st = simulate(sim, n, s.data(), sd.data(), sdd.data(), log, &failed, Scenario{}, &summary);
@@ -312,7 +314,8 @@ int main(int argc, char** argv) {
     << "# units: s, m, N, 1 (valve), Pa, W, rad; state 0 OFF 1 ENGAGING 2 ENGAGED 3 PARKING 4 PARKED 5 HOLD\n"
     << "t_s,s1_ref_m,s4_ref_m,s1_applied_m,s4_applied_m,s1_m,s4_m,s1_measured_m,s4_measured_m,force1_n,force4_n,"
        "force_demand1_n,force_demand4_n,valve1,valve4,p1_cap_pa,p1_rod_pa,p4_cap_pa,p4_rod_pa,supply_power_w,"
-       "roll_rad,pitch_rad,state,faults\n";
+       "roll_rad,pitch_rad,state,faults,p1_cap_measured_pa,p1_rod_measured_pa,p4_cap_measured_pa,"
+       "p4_rod_measured_pa,supply_measured_pa\n";
   o.precision(9);
   const int rows = failed >= 0 && st != Status::kOk ? failed : n;
   double e2[2] = {0, 0}, f_peak = 0, p_peak = 0;
@@ -322,7 +325,8 @@ int main(int argc, char** argv) {
       << ls[2 * k + 1] << ',' << lsm[2 * k] << ',' << lsm[2 * k + 1] << ',' << lf[2 * k] << ',' << lf[2 * k + 1] << ','
       << lfd[2 * k] << ',' << lfd[2 * k + 1] << ',' << lv[2 * k] << ',' << lv[2 * k + 1] << ',' << lp[4 * k] << ','
       << lp[4 * k + 1] << ',' << lp[4 * k + 2] << ',' << lp[4 * k + 3] << ',' << lw[k] << ',' << lr[k] << ',' << lq[k]
-      << ',' << static_cast<int>(lst[k]) << ',' << lfa[k] << '\n';
+      << ',' << static_cast<int>(lst[k]) << ',' << lfa[k] << ',' << lpm[4 * k] << ',' << lpm[4 * k + 1] << ','
+      << lpm[4 * k + 2] << ',' << lpm[4 * k + 3] << ',' << lps[k] << '\n';
     for (int i = 0; i < 2; ++i) e2[i] += (ls[2 * k + i] - s[2 * k + i]) * (ls[2 * k + i] - s[2 * k + i]);
     f_peak = std::max({f_peak, std::abs(lf[2 * k]), std::abs(lf[2 * k + 1])});
     p_peak = std::max(p_peak, lw[k]);

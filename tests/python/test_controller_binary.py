@@ -42,7 +42,7 @@ def test_good_run_writes_the_log_and_a_summary(exe, root, tmp_path, kind, header
     assert lines[0].startswith("# loadersim-controller ")
     assert "fnv1a64" in lines[1]
     data = np.loadtxt(out, delimiter=",", comments="#", skiprows=5)
-    assert data.shape[1] == 24 and data.shape[0] == 1981  # 0.99 s at 2 kHz, both ends included
+    assert data.shape[1] == 29 and data.shape[0] == 1981  # 0.99 s at 2 kHz, both ends included
     # tracking error on the logged columns
     assert np.sqrt(np.mean((data[200:, 5] - data[200:, 1]) ** 2)) < 0.5e-3
 
@@ -207,3 +207,35 @@ def test_a_bad_gain_file_is_refused_by_both_readers(exe, root, tmp_path, text, f
     with pytest.raises(loadersim.ConfigFileError) as e:
         loadersim.Config.default().with_gains(gains)
     assert str(e.value).startswith(f"{gains}:") and fragment in str(e.value), str(e.value)
+
+
+def test_commissioning_from_the_command_line(exe, root, tmp_path):
+    # loadersim excitation → loadersim-controller (the rig; here the plant with a [truth] it does not show) →
+    # loadersim identify on its log → an identified configuration that loadersim tune can read.
+    from loadersim.cli import main
+
+    exc = tmp_path / "exc.csv"
+    assert main(["excitation", "--duration", "20", "--out", str(exc)]) == 0
+    rig = tmp_path / "rig.toml"
+    text = (root / "configs" / "default.toml").read_text()
+    for key, value in (("payload", 1.1), ("bulk_modulus", 0.9), ("valve_gain", 1.04), ("friction", 0.8)):
+        old = f"{key} = 1.0"
+        assert old in text
+        text = text.replace(old, f"{key} = {value}", 1)
+    rig.write_text(text)
+    log = tmp_path / "log.csv"
+    r = run(exe, root, exc, log, config=rig)
+    assert r.returncode == 0, r.stderr
+    out = tmp_path / "id"
+    assert main(["identify", str(log), "--config", str(root / "configs" / "default.toml"), "--out", str(out)]) == 0
+    table = np.genfromtxt(out / "identified.csv", delimiter=",", names=True, dtype=None, encoding=None)
+    found = {row["parameter"]: row["factor"] for row in table}
+    assert found["payload"] == pytest.approx(1.1, rel=0.03)
+    assert found["bulk_modulus"] == pytest.approx(0.9, rel=0.10)
+    assert found["valve_gain"] == pytest.approx(1.04, rel=0.05)
+    assert found["friction"] == pytest.approx(0.8, rel=0.30)
+    ident = loadersim.Config.from_toml(out / "identified.toml")
+    assert ident.mechanism.platform_mass_kg == pytest.approx(
+        1.1 * loadersim.Config.default().mechanism.platform_mass_kg, rel=0.03
+    )
+    assert (out / "identified_bode.png").stat().st_size > 10_000

@@ -162,6 +162,8 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     if (log.force_ff) for (int i = 0; i < 2; ++i) log.force_ff[2 * k + i] = sout.controller.force_ff(i);
     if (log.s_ref_applied) for (int i = 0; i < 2; ++i) log.s_ref_applied[2 * k + i] = sout.s_ref_applied(i);
     if (log.pressure) for (int j = 0; j < 4; ++j) log.pressure[4 * k + j] = x(state::kP + j);
+    if (log.pressure_measured) for (int j = 0; j < 4; ++j) log.pressure_measured[4 * k + j] = cin.p_meas(j);
+    if (log.supply_pressure_measured) log.supply_pressure_measured[k] = sin.supervisor.supply_pressure_pa;
     if (log.supply_power) log.supply_power[k] = pdata.supply_power_w;
     if (log.supply_flow) log.supply_flow[k] = pdata.supply_flow_m3ps;
     if (log.state) log.state[k] = static_cast<std::uint8_t>(servo.report.state);

@@ -255,6 +255,78 @@ def cmd_montecarlo(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_excitation(args: argparse.Namespace) -> int:
+    """Write an identification reference (t,s1,s4) for the controller binary (docs/controller.md)."""
+    import numpy as np
+
+    from .harness.identify import excitation
+
+    cfg = _config(args)
+    e = excitation(cfg, args.duration, amplitude_m=args.amplitude_mm * 1e-3, seed=args.seed)
+    np.savetxt(args.out, np.column_stack([e.t, e.s]), delimiter=",", header="t,s1,s4", comments="", fmt="%.10g")
+    print(
+        f"excitation: {args.duration:g} s, {e.frequencies_hz.size} lines {e.frequencies_hz[0]:.2f}–"
+        f"{e.frequencies_hz[-1]:.2f} Hz, ±{args.amplitude_mm:g} mm; peak velocity {e.peak_velocity_mps.max():.3f} "
+        f"m/s, acceleration {e.peak_accel_mps2.max():.2f} m/s²; wrote {args.out}"
+    )
+    return 0
+
+
+def cmd_identify(args: argparse.Namespace) -> int:
+    """Identify the rig's plant from a controller log; write the identified config, a Bode plot and a table."""
+    from pathlib import Path
+
+    from .harness.identify import PARAMETERS, identify, read_log
+
+    cfg = _config(args)
+    found = identify(read_log(args.log), cfg)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    toml = found.config.to_toml(out / "identified.toml")
+    lines = ["parameter,factor,ci95_low,ci95_high"]
+    print(f"{'parameter':<14}{'factor':>9}{'95 % interval':>22}")
+    for k in PARAMETERS:
+        lo, hi = found.ci[k]
+        lines.append(f"{k},{getattr(found, k):.6g},{lo:.6g},{hi:.6g}")
+        print(f"{k:<14}{getattr(found, k):>9.4f}   [{lo:.4f}, {hi:.4f}]")
+    (out / "identified.csv").write_text("\n".join(lines) + "\n")
+    _bode(found, out / "identified_bode.png")
+    print(
+        f"{found.evaluations} closed-loop simulations; wrote {toml}, {out / 'identified.csv'}, "
+        f"{out / 'identified_bode.png'}; re-tune with: loadersim tune --config {toml}"
+    )
+    return 0
+
+
+def _bode(found, path) -> None:
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+    import numpy as np
+
+    f = found.frequency_hz
+    keep = f > 0
+    fig, ax = plt.subplots(2, 2, figsize=(11, 6), sharex=True)
+    for i, name in enumerate(("actuator 1", "actuator 4")):
+        for h, lab, style in (
+            (found.measured_response, "measured (cross-spectra)", "-"),
+            (found.fitted_response, "identified model", "--"),
+        ):
+            ax[0, i].semilogx(f[keep], 20 * np.log10(np.abs(h[keep, i])), style, label=lab)
+            ax[1, i].semilogx(f[keep], np.degrees(np.angle(h[keep, i])), style, label=lab)
+        ax[0, i].set_title(f"{name}: measured length / reference")
+        ax[0, i].set_ylabel("gain, dB")
+        ax[1, i].set_ylabel("phase, deg")
+        ax[1, i].set_xlabel("frequency, Hz")
+        ax[0, i].legend(fontsize=8)
+        for a in ax[:, i]:
+            a.grid(alpha=0.3, which="both")
+    fig.tight_layout()
+    fig.savefig(path, dpi=90)
+    plt.close(fig)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
@@ -332,6 +404,19 @@ def build_parser() -> argparse.ArgumentParser:
     mc.add_argument("--batch-size", type=int, help="runs per task (default: four tasks per worker)")
     mc.add_argument("--out", default="out/montecarlo", help="output folder (default: out/montecarlo)")
     mc.set_defaults(func=cmd_montecarlo)
+    ex = sub.add_parser("excitation", help="write an identification reference t,s1,s4 for loadersim-controller")
+    ex.add_argument("--config", help="a loadersim TOML file (default: the embedded default)")
+    ex.add_argument("--duration", type=float, default=20.0, help="seconds (default 20)")
+    ex.add_argument("--amplitude-mm", type=float, default=4.0, help="peak amplitude per actuator, mm (default 4)")
+    ex.add_argument("--seed", type=int, default=0, help="phase seed (default 0)")
+    ex.add_argument("--out", default="excitation.csv", help="the reference CSV (default excitation.csv)")
+    ex.set_defaults(func=cmd_excitation)
+    idf = sub.add_parser("identify", help="identify the plant (payload, βe, valve gain, friction) from a log")
+    idf.add_argument("log", help="a loadersim-controller log (CSV) of an excitation run")
+    idf.add_argument("--config", help="the configuration the log was run with (default: the embedded default)")
+    idf.add_argument("--gains", help="a gain file laid over the config")
+    idf.add_argument("--out", default="out/identify", help="output folder (default: out/identify)")
+    idf.set_defaults(func=cmd_identify)
     return parser
 
 

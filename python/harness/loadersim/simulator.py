@@ -54,6 +54,8 @@ class SimulationResult:
     force_ff: np.ndarray  # (N, 2) the controller's inverse-dynamics feed-forward (its model's), N
     valve: np.ndarray  # (N, 2) commands applied, −1..1
     pressure: np.ndarray  # (N, 4) p1 cap, p1 rod, p4 cap, p4 rod, Pa
+    pressure_measured: np.ndarray  # (N, 4) what the transducers read at the start of sample k (of row k − 1's), Pa
+    supply_pressure_measured: np.ndarray  # (N,) what the supply pressure transducer reads, Pa
     supply_power: np.ndarray  # (N,) W: PS·Q_supply − PT·Q_return, what the power unit delivers
     supply_flow: np.ndarray  # (N,) m³/s drawn from the supply line
     roll: np.ndarray  # (N,) rad, forward problem of the actual s
@@ -152,6 +154,8 @@ class Simulator:
                     "force_ff",
                     "valve",
                     "pressure",
+                    "pressure_measured",
+                    "supply_pressure_measured",
                     "supply_power",
                     "supply_flow",
                     "roll",

@@ -41,6 +41,8 @@ struct SimulationLog {
   double* force_ff = nullptr;     // (N, 2) the controller's inverse-dynamics feed-forward k_id·F_id, N
   double* valve = nullptr;        // (N, 2) commands applied, −1..1
   double* pressure = nullptr;     // (N, 4) chamber pressures, Pa
+  double* pressure_measured = nullptr;         // (N, 4) what the chamber pressure transducers read, Pa
+  double* supply_pressure_measured = nullptr;  // (N) what the supply pressure transducer reads, Pa
   double* supply_power = nullptr; // (N) W
   double* supply_flow = nullptr;  // (N) drawn from the supply line, m³/s
   double* roll = nullptr;         // (N) rad, forward problem of the actual s
