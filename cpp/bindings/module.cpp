@@ -109,6 +109,21 @@ void put(const Matrix32& J, double* o) {  // row-major (3, 2)
     for (int c = 0; c < 2; ++c) o[2 * r + c] = J(r, c);
 }
 
+// The SystemParams a Simulator is configured from, out of the seven sections the bindings receive.
+SystemParams system_of(const MechanismParams& mp, const HydraulicParams& hp, const PlantTruth& truth,
+                       const ControllerParams& cp, const SensorParams& sp, const SimulationParams& simp,
+                       const SupervisorParams& supp) {
+  SystemParams p;
+  p.mechanism = mp;
+  p.hydraulics = hp;
+  p.truth = truth;
+  p.controller = cp;
+  p.sensors = sp;
+  p.simulation = simp;
+  p.supervisor = supp;
+  return p;
+}
+
 }  // namespace
 
 PYBIND11_MODULE(_core, mod) {
@@ -727,16 +742,8 @@ PYBIND11_MODULE(_core, mod) {
       .def(py::init([](const MechanismParams& mp, const HydraulicParams& hp, const PlantTruth& truth,
                        const ControllerParams& cp, const SensorParams& sp, const SimulationParams& simp,
                        const SupervisorParams& supp) {
-        SystemParams p;
-        p.mechanism = mp;
-        p.hydraulics = hp;
-        p.truth = truth;
-        p.controller = cp;
-        p.sensors = sp;
-        p.simulation = simp;
-        p.supervisor = supp;
         Simulator sim;
-        if (ConfigError e = sim.configure(p)) throw py::value_error(e.what());
+        if (ConfigError e = sim.configure(system_of(mp, hp, truth, cp, sp, simp, supp))) throw py::value_error(e.what());
         return sim;
       }))
       .def_property_readonly("plant", &Simulator::plant, py::return_value_policy::reference_internal)
@@ -879,14 +886,8 @@ PYBIND11_MODULE(_core, mod) {
         const double* rdd = rows(sdd, n, 2, "s_ref_ddot");
         std::vector<SystemParams> systems(m);
         for (std::size_t i = 0; i < m; ++i) {
-          systems[i].mechanism = mp;
-          systems[i].hydraulics = hp;
-          systems[i].truth = truths[i];
-          systems[i].controller = cp;
-          systems[i].sensors = sensors[i];
-          systems[i].simulation = simp;
+          systems[i] = system_of(mp, hp, truths[i], cp, sensors[i], simp, supp);
           systems[i].simulation.seed = seeds[i];
-          systems[i].supervisor = supp;
         }
         std::vector<SimulationSummary> sum(m);
         std::vector<Status> st(m);

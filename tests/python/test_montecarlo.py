@@ -103,7 +103,7 @@ def test_the_table_does_not_depend_on_workers_or_batch_size(cfg, reference):
     assert all(row["error"] is None and row["status"] == "ok" for row in tables[0])
     assert len({row["tracking_rms_mm_4"] for row in tables[0]}) == n  # every run is its own plant
     pct = one.percentiles()
-    assert pct["tracking_rms_mm_1"][5] <= pct["tracking_rms_mm_1"][50] <= pct["tracking_rms_mm_1"][95]
+    assert pct["servo_rms_mm_4"][50] == pytest.approx(np.median([row["servo_rms_mm_4"] for row in tables[0]]))
     worst = one.worst("tracking_rms_mm_4", 2)
     assert worst[0]["tracking_rms_mm_4"] == max(row["tracking_rms_mm_4"] for row in tables[0])
 

@@ -377,12 +377,6 @@ def _plan(pre: _Prepared, f_gr_hz: float | None, source: str) -> Plan:
 
 
 # ---- the paper's study (Figs. 6 and 7) ----------------------------------------------------------------------
-def _pearson(a: np.ndarray, b: np.ndarray) -> np.ndarray:
-    """Pearson coefficients of every column of a (N, i) with every column of b (N, j): (i, j); NaN where a
-    column does not vary."""
-    return _pearson_blocks(a, b)[0]
-
-
 def _pearson_blocks(a: np.ndarray, *bs: np.ndarray) -> list[np.ndarray]:
     """Pearson coefficients of the columns of a (N, i) with those of each b (N, j): one (i, j) per b, from one
     pass over the samples (one centred matrix, one Gram product); NaN where a column does not vary."""
