@@ -445,6 +445,8 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("friction", &PlantTruth::friction)
       .def_readwrite("supply_pressure", &PlantTruth::supply_pressure)
       .def_readwrite("valve_bandwidth", &PlantTruth::valve_bandwidth)
+      .def_readwrite("displacement_offset_m", &PlantTruth::displacement_offset_m)
+      .def("plant_nominal", &PlantTruth::plant_nominal)
       .def("nominal", &PlantTruth::nominal);
   mod.def(
       "apply_truth",
@@ -555,7 +557,8 @@ PYBIND11_MODULE(_core, mod) {
       .def_readwrite("displacement_rate_max_mps", &SupervisorParams::displacement_rate_max_mps)
       .def_readwrite("stuck_samples", &SupervisorParams::stuck_samples)
       .def_readwrite("stuck_valve_min", &SupervisorParams::stuck_valve_min)
-      .def_readwrite("overrun_budget_s", &SupervisorParams::overrun_budget_s);
+      .def_readwrite("overrun_budget_s", &SupervisorParams::overrun_budget_s)
+      .def_readwrite("end_stop_overtravel_m", &SupervisorParams::end_stop_overtravel_m);
 
   mod.def(
       "govern_reference",

@@ -279,7 +279,7 @@ struct Reader {
                      "park_velocity_mps", "park_jerk_mps3", "engage_pressure_time_s", "engage_speed_mps",
                      "following_error_m", "pressure_limit_pa", "pressure_max_pa", "pressure_min_pa", "supply_min_pa",
                      "displacement_margin_m", "displacement_rate_max_mps", "stuck_samples", "stuck_valve_min",
-                     "overrun_budget_s"}))
+                     "overrun_budget_s", "end_stop_overtravel_m"}))
       return false;
     const std::pair<const char*, double*> f[] = {
         {"park_accel_at_com_g", &p.park_accel_at_com_g}, {"park_velocity_mps", &p.park_velocity_mps},
@@ -288,7 +288,8 @@ struct Reader {
         {"pressure_limit_pa", &p.pressure_limit_pa}, {"pressure_max_pa", &p.pressure_max_pa},
         {"pressure_min_pa", &p.pressure_min_pa}, {"supply_min_pa", &p.supply_min_pa},
         {"displacement_margin_m", &p.displacement_margin_m}, {"displacement_rate_max_mps", &p.displacement_rate_max_mps},
-        {"stuck_valve_min", &p.stuck_valve_min}, {"overrun_budget_s", &p.overrun_budget_s}};
+        {"stuck_valve_min", &p.stuck_valve_min}, {"overrun_budget_s", &p.overrun_budget_s},
+        {"end_stop_overtravel_m", &p.end_stop_overtravel_m}};
     for (const auto& [k, v] : f)
       if (!num(s, k, P, *v)) return false;
     return vec<2>(s, "soft_min_m", P, p.soft_min_m) && vec<2>(s, "soft_max_m", P, p.soft_max_m) &&
@@ -299,10 +300,12 @@ struct Reader {
   bool truth(const toml::table& t) {
     const std::string P = "truth";
     PlantTruth& p = cfg.truth;
-    return keys(t, P, {"payload", "bulk_modulus", "valve_gain", "friction", "supply_pressure", "valve_bandwidth"}) &&
+    return keys(t, P, {"payload", "bulk_modulus", "valve_gain", "friction", "supply_pressure", "valve_bandwidth",
+                       "displacement_offset_m"}) &&
            num(t, "payload", P, p.payload) && num(t, "bulk_modulus", P, p.bulk_modulus) &&
            num(t, "valve_gain", P, p.valve_gain) && num(t, "friction", P, p.friction) &&
-           num(t, "supply_pressure", P, p.supply_pressure) && num(t, "valve_bandwidth", P, p.valve_bandwidth);
+           num(t, "supply_pressure", P, p.supply_pressure) && num(t, "valve_bandwidth", P, p.valve_bandwidth) &&
+           vec<2>(t, "displacement_offset_m", P, p.displacement_offset_m);
   }
 
   bool simulation(const toml::table& s) {

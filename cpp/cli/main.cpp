@@ -108,7 +108,19 @@ void print_config(const cli::FileConfig& c) {
   const PlantTruth& tr = c.truth;
   o << "}, \"truth\": {\"payload\": " << tr.payload << ", \"bulk_modulus\": " << tr.bulk_modulus
     << ", \"valve_gain\": " << tr.valve_gain << ", \"friction\": " << tr.friction << ", \"supply_pressure\": "
-    << tr.supply_pressure << ", \"valve_bandwidth\": " << tr.valve_bandwidth;
+    << tr.supply_pressure << ", \"valve_bandwidth\": " << tr.valve_bandwidth << ", ";
+  key("displacement_offset_m");
+  vec(tr.displacement_offset_m.data(), 2);
+  const SupervisorParams& sv = c.supervisor;
+  o << "}, \"supervisor\": {\"end_stop_overtravel_m\": " << sv.end_stop_overtravel_m << ", ";
+  key("soft_min_m");
+  vec(sv.soft_min_m.data(), 2);
+  o << ", ";
+  key("soft_max_m");
+  vec(sv.soft_max_m.data(), 2);
+  o << "}, \"sensors\": {";
+  key("displacement_offset_m");
+  vec(c.sensors.displacement_offset_m.data(), 2);
   const SimulationParams& sim = c.simulation;
   o << "}, \"simulation\": {\"plant_substeps\": " << sim.plant_substeps << ", \"seed\": " << sim.seed
     << ", \"mechanism_update\": \"" << (sim.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step")
@@ -146,7 +158,10 @@ struct Reference {
 };
 
 // Reads and checks the whole reference file; on error returns false with one line in `err`.
-bool read_reference(const std::string& path, const Mechanism& mech, Reference& ref, std::string& err) {
+// `overtravel_m` > 0 (the supervisor's end_stop_overtravel_m: commissioning, a zeroing sweep): lengths may reach
+// that far past the end stops instead of staying inside the workspace box.
+bool read_reference(const std::string& path, const Mechanism& mech, double overtravel_m, Reference& ref,
+                    std::string& err) {
   std::ifstream in(path);
   if (!in) return err = path + ": cannot read", false;
   std::string line;
@@ -201,7 +216,16 @@ bool read_reference(const std::string& path, const Mechanism& mech, Reference& r
       roll = d.roll_rad, pitch = d.pitch_rad;
     }
     const double tol = 1e-9;
-    if (std::abs(roll) > rmax + tol || std::abs(pitch) > pmax + tol) {
+    if (ref.lengths && overtravel_m > 0) {
+      const MechanismParams& mp = mech.params();
+      for (int i = 0; i < 2; ++i)
+        if (v[i + 1] < mp.end_stop_min_m(i) - overtravel_m - tol || v[i + 1] > mp.end_stop_max_m(i) + overtravel_m + tol) {
+          std::ostringstream o;
+          o << where(i + 2) << names[i + 1] << " = " << v[i + 1] << " m lies more than end_stop_overtravel_m ("
+            << overtravel_m << " m) past the end stops [" << mp.end_stop_min_m(i) << ", " << mp.end_stop_max_m(i) << "] m";
+          return err = o.str(), false;
+        }
+    } else if (std::abs(roll) > rmax + tol || std::abs(pitch) > pmax + tol) {
       std::ostringstream o;
       o << where(2) << "outside the workspace: roll " << roll * 57.29577951308232 << " deg, pitch "
         << pitch * 57.29577951308232 << " deg (limits ±" << rmax * 57.29577951308232 << " × ±"
@@ -252,7 +276,7 @@ int main(int argc, char** argv) {
   if (!cli::build_simulator(cfg, sim, err)) return std::cerr << err << "\n", 2;
   const Mechanism& mech = sim.controller().model().mechanism();
   Reference ref;
-  if (!read_reference(reference, mech, ref, err)) return std::cerr << err << "\n", 2;
+  if (!read_reference(reference, mech, cfg.supervisor.end_stop_overtravel_m, ref, err)) return std::cerr << err << "\n", 2;
 
   // resample to the controller rate, lengths, derivatives by central differences
   const double dt = sim.controller().dt_s();

@@ -292,7 +292,7 @@ TEST(ClosedLoop, SummaryFiguresEqualTheLogsAndABatchEqualsItsRuns) {
   SystemParams base;
   std::vector<SystemParams> systems(3, base);
   systems[1].truth.payload = 1.2;
-  systems[2].sensors.displacement_offset_m = Vector2(3e-4, -2e-4);
+  systems[2].truth.displacement_offset_m = Vector2(3e-4, -2e-4);  // a zero error left after commissioning
   std::vector<SimulationSummary> sums(3);
   std::vector<Status> st(3);
   std::vector<ConfigError> err(3);
@@ -316,7 +316,7 @@ TEST(ClosedLoop, SummaryFiguresEqualTheLogsAndABatchEqualsItsRuns) {
   // becomes e0 − offset, and over whole periods of the sine its mean square grows by the offset's square. (The
   // batch starts each run where its transducers read the reference, so there is no step at t = 0.)
   for (int i = 0; i < 2; ++i) {
-    const double off = systems[2].sensors.displacement_offset_m(i);
+    const double off = systems[2].truth.displacement_offset_m(i);
     const double expect = std::pow(sums[0].tracking_rms_m()(i), 2) + off * off;
     EXPECT_NEAR(std::pow(sums[2].tracking_rms_m()(i), 2), expect, 0.05 * expect) << "axis " << i;
     // the loop's own error leaves the zero error out: as without the offset, but for the 0.3 mm shift of the

@@ -1,6 +1,7 @@
 // Supervisor: every transition; the reference limits (clamped and counted, never passed on); each check trips
 // on its fault and reacts as docs/safety.md says, within its bounds (park with |a(O_k)| ≤ 0.3 g; valves to
 // null within one sample).
+#include <limits>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -407,6 +408,59 @@ TEST(Supervisor, ValidatesItsParameters) {
   p = SupervisorParams{};
   p.following_error_m = 0;
   EXPECT_EQ(s.configure(Controller(), p).field, "supervisor.following_error_m");
+}
+
+// Commissioning: the soft limits may pass the end stops only by end_stop_overtravel_m, itself at most 5 mm.
+TEST(Supervisor, SoftLimitsPastTheEndStopsOnlyWithTheCommissioningOvertravel) {
+  const Controller controller;
+  const MechanismParams& mp = controller.model().mechanism().params();
+  SupervisorParams p;
+  p.soft_min_m = mp.end_stop_min_m - Vector2::Constant(0.002);
+  p.soft_max_m = mp.end_stop_max_m + Vector2::Constant(0.002);
+  Supervisor sup;
+  ConfigError e = sup.configure(controller, p);
+  EXPECT_EQ(e.field, "supervisor.soft_min_m[0]");
+  EXPECT_NE(e.message.find("inside the end stops"), std::string::npos) << e.message;
+  p.end_stop_overtravel_m = 0.002;
+  EXPECT_TRUE(sup.configure(controller, p).ok());
+  p.end_stop_overtravel_m = 0.0015;  // 2 mm past, 1.5 mm allowed
+  e = sup.configure(controller, p);
+  EXPECT_EQ(e.field, "supervisor.soft_min_m[0]");
+  EXPECT_NE(e.message.find("end_stop_overtravel_m"), std::string::npos) << e.message;
+  for (const double bad : {0.006, -0.001, std::numeric_limits<double>::quiet_NaN()}) {
+    p.end_stop_overtravel_m = bad;
+    EXPECT_EQ(sup.configure(controller, p).field, "supervisor.end_stop_overtravel_m") << bad;
+  }
+}
+
+// The I/O layer subtracts the calibration: with the transducers reading exactly that zero, the loop runs as with
+// none (but for the quantisation of the raw readings); a zero error beyond it shifts the true lengths by it.
+TEST(Supervisor, TheCalibrationIsSubtractedAndTheZeroErrorLeftIsFelt) {
+  const Ref r = sine_ref(4000, Controller().dt_s(), 0.004, 0.003, 1.0);
+  SensorParams offset;
+  offset.displacement_offset_m = Vector2(4e-4, -3e-4);
+  auto mean_error = [&](const SensorParams& s, const Vector2& calibration) {
+    Simulator sim;
+    EXPECT_TRUE(sim.configure(Plant(), Controller(), s, SimulationParams{}, SupervisorParams{}, calibration).ok());
+    EXPECT_EQ(sim.zero_error_m(), s.displacement_offset_m - calibration);
+    std::vector<double> s_true(r.s.size());
+    SimulationLog log;
+    log.s = s_true.data();
+    Scenario where_read;
+    where_read.start_where_read = true;
+    EXPECT_EQ(simulate(sim, 4000, r.s.data(), r.sd.data(), r.sdd.data(), log, nullptr, where_read), Status::kOk);
+    Vector2 m = Vector2::Zero();
+    for (int k = 2000; k < 4000; ++k)
+      for (int i = 0; i < 2; ++i) m(i) += (s_true[2 * k + i] - r.s[2 * k + i]) / 2000.0;
+    return m;
+  };
+  const Vector2 none = mean_error(SensorParams{}, Vector2::Zero());
+  const Vector2 calibrated = mean_error(offset, offset.displacement_offset_m);
+  const Vector2 felt = mean_error(offset, Vector2::Zero());
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_NEAR(calibrated(i), none(i), 1e-6) << i;
+    EXPECT_NEAR(felt(i) - none(i), -offset.displacement_offset_m(i), 2e-6) << i;
+  }
 }
 
 }  // namespace

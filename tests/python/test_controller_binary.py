@@ -107,7 +107,9 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
     changed.write_text(
         "[mechanism.platform]\nmass_kg = 340.0\n[hydraulics.actuator4.valve]\nbandwidth_hz = 140.0\n"
         "[controller]\nfeedforward = false\n[controller.actuator1]\nkp = 1.5e6\n[simulation]\nseed = 7\n"
-        "[truth]\npayload = 1.1\nvalve_bandwidth = 0.8\n"
+        "[truth]\npayload = 1.1\nvalve_bandwidth = 0.8\ndisplacement_offset_m = [2e-4, -1e-4]\n"
+        "[supervisor]\nend_stop_overtravel_m = 0.001\nsoft_max_m = [0.6205, 0.0]\n"
+        "[sensors]\ndisplacement_offset_m = [1e-3, 0.0]\n"
     )
     for path in (root / "configs" / "default.toml", changed):
         r = subprocess.run([str(exe), "--config", str(path), "--print-config"], capture_output=True, text=True)
@@ -116,6 +118,11 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
         py = loadersim.Config.from_toml(path).to_dict()
         for section in ("hydraulics", "truth", "controller", "simulation"):
             assert cpp[section] == py[section], section  # 17 digits: doubles round-trip exactly
+        for section, keys in (
+            ("supervisor", ("end_stop_overtravel_m", "soft_min_m", "soft_max_m")),
+            ("sensors", ("displacement_offset_m",)),
+        ):
+            assert cpp[section] == {k: py[section][k] for k in keys}, section
         m_cpp, m_py = cpp["mechanism"], py["mechanism"]
         for key in ("points", "platform", "actuators", "workspace"):
             for k, v in m_py[key].items():
@@ -239,3 +246,37 @@ def test_commissioning_from_the_command_line(exe, root, tmp_path):
         1.1 * loadersim.Config.default().mechanism.platform_mass_kg, rel=0.03
     )
     assert (out / "identified_bode.png").stat().st_size > 10_000
+
+
+def test_zeroing_from_the_command_line(exe, root, tmp_path):
+    # loadersim zero writes the sweep and the configuration to run it with → loadersim-controller runs it on the
+    # rig (here the plant with zero errors it does not show) → loadersim zero --log finds them and writes the
+    # zeroed configuration, which the binary reads.
+    from loadersim.cli import main
+
+    out = tmp_path / "zero"
+    assert main(["zero", "--out", str(out)]) == 0  # without a log: on the simulated default plant
+    sweep = np.genfromtxt(out / "sweep.csv", delimiter=",", names=True)
+    assert sweep.dtype.names == ("t", "s1", "s4")
+    refused = run(exe, root, out / "sweep.csv", tmp_path / "no.csv")  # in service the stops are out of reach
+    assert refused.returncode == 2 and "outside the workspace" in refused.stderr
+    assert "end_stop_overtravel_m = 0.002" in (out / "sweep.toml").read_text()
+    rig_cfg = loadersim.Config.from_toml(out / "sweep.toml")
+    rig_cfg.truth.displacement_offset_m = [0.0006, -0.0003]
+    rig = rig_cfg.to_toml(tmp_path / "rig.toml")
+    log = tmp_path / "sweep_log.csv"
+    r = run(exe, root, out / "sweep.csv", log, config=rig)
+    assert r.returncode == 0, r.stderr
+    zeroed_dir = tmp_path / "zeroed"
+    assert main(["zero", "--log", str(log), "--out", str(zeroed_dir)]) == 0
+    zeroed = loadersim.Config.from_toml(zeroed_dir / "zeroed.toml")
+    assert list(zeroed.sensors.displacement_offset_m) == pytest.approx([0.0006, -0.0003], abs=20e-6)
+    table = np.genfromtxt(zeroed_dir / "zeroing.csv", delimiter=",", names=True, dtype=None, encoding=None)
+    assert len(table) == 4 and set(table["end"]) == {"min", "max"}
+    assert run(exe, root, out / "sweep.csv", tmp_path / "z.csv", config=zeroed_dir / "zeroed.toml").returncode == 2
+    assert (
+        subprocess.run(
+            [str(exe), "--config", str(zeroed_dir / "zeroed.toml"), "--print-config"], capture_output=True, text=True
+        ).returncode
+        == 0
+    )

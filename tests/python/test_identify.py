@@ -62,14 +62,34 @@ def test_the_log_carries_what_the_transducers_read(cfg, exc):
     assert res.supply_pressure_measured.mean() == pytest.approx(sp, abs=0.01e5)
 
 
+@pytest.fixture(scope="module")
+def identified(cfg, exc):
+    """The acceptance truths identified, each from its own 20 s log (noise seed 1000 + k)."""
+    return [identify(_log(cfg, exc, truth, seed=1000 + k), cfg) for k, truth in enumerate(TRUTHS)]
+
+
+def test_the_intervals_hold_the_truth_and_are_informative(identified):
+    # 95 % intervals: over the 16 (truth, parameter) pairs about one miss is expected; scripts/identify_coverage.py
+    # measures the coverage over more draws (docs/controller.md)
+    held = [
+        found.ci[p][0] <= truth[p] <= found.ci[p][1]
+        for found, truth in zip(identified, TRUTHS, strict=True)
+        for p in TOLERANCE
+    ]
+    assert sum(held) >= 14, held
+    for found, truth in zip(identified, TRUTHS, strict=True):
+        for p, tol in TOLERANCE.items():
+            lo, hi = found.ci[p]
+            assert lo < getattr(found, p) < hi
+            assert (hi - lo) / 2 < tol / 3 * truth[p], p  # far narrower than the acceptance limit
+
+
 @pytest.mark.parametrize("k", range(len(TRUTHS)), ids=["draw 11", "draw 12", "draw 13", "fixed"])
-def test_identification_recovers_the_plant(cfg, exc, k):
+def test_identification_recovers_the_plant(cfg, identified, k):
     truth = TRUTHS[k]
-    found = identify(_log(cfg, exc, truth, seed=1000 + k), cfg)
+    found = identified[k]
     for name, tol in TOLERANCE.items():
         assert getattr(found, name) == pytest.approx(truth[name], rel=tol), name
-        lo, hi = found.ci[name]
-        assert np.isfinite(lo) and np.isfinite(hi) and hi > lo  # present; their coverage is poor (docs)
     # the identified configuration describes that plant, with [truth] nominal
     assert found.config.truth_dict() == {k2: 1.0 for k2 in found.config.truth_dict()}
     scaled = cfg.with_truth(**found.factors())

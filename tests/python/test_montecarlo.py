@@ -58,7 +58,7 @@ def test_a_batch_gives_each_run_the_figures_of_its_full_log(cfg, reference):
     t = np.arange(n) * dt
     for d, row in zip(draws, rows, strict=True):
         c = cfg.with_truth(**{k: d[k] for k in ("payload", "bulk_modulus", "valve_gain", "friction")})
-        c.sensors.displacement_offset_m = d["displacement_offset_m"]
+        c.truth.displacement_offset_m = d["displacement_offset_m"]
         c.sensors.pressure_offset_pa = d["pressure_offset_pa"]
         c.simulation.seed = d["noise_seed"]
         res = loadersim.Simulator(c).run(t, reference["s"], reference["s_dot"], reference["s_ddot"])

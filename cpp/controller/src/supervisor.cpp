@@ -26,14 +26,18 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
   SupervisorParams p = in;
   const Mechanism& m = controller.model().mechanism();
   const Matrix2& ws = m.workspace_lengths();
+  if (!(std::isfinite(p.end_stop_overtravel_m) && p.end_stop_overtravel_m >= 0 && p.end_stop_overtravel_m <= 0.005))
+    return {"supervisor.end_stop_overtravel_m", "must be in [0, 0.005] m"};
+  const double over = p.end_stop_overtravel_m;
   for (int i = 0; i < 2; ++i) {
     if (p.soft_min_m(i) == 0.0) p.soft_min_m(i) = ws(i, 0) - 0.002;
     if (p.soft_max_m(i) == 0.0) p.soft_max_m(i) = ws(i, 1) + 0.002;
     const std::string f = i == 0 ? "[0]" : "[1]";
-    if (!(p.soft_min_m(i) >= m.params().end_stop_min_m(i) && p.soft_min_m(i) < p.soft_max_m(i)))
-      return {"supervisor.soft_min_m" + f, "must lie inside the end stops and below soft_max_m"};
-    if (!(p.soft_max_m(i) <= m.params().end_stop_max_m(i)))
-      return {"supervisor.soft_max_m" + f, "must lie inside the end stops"};
+    const std::string where = over > 0 ? "no further past the end stops than end_stop_overtravel_m" : "inside the end stops";
+    if (!(p.soft_min_m(i) >= m.params().end_stop_min_m(i) - over && p.soft_min_m(i) < p.soft_max_m(i)))
+      return {"supervisor.soft_min_m" + f, "must lie " + where + " and below soft_max_m"};
+    if (!(p.soft_max_m(i) <= m.params().end_stop_max_m(i) + over))
+      return {"supervisor.soft_max_m" + f, "must lie " + where};
     if (!(p.soft_min_m(i) <= ws(i, 0))) return {"supervisor.soft_min_m" + f, "must enclose the workspace lengths"};
     if (!(p.soft_max_m(i) >= ws(i, 1))) return {"supervisor.soft_max_m" + f, "must enclose the workspace lengths"};
     if (!(p.velocity_limit_mps(i) > 0)) return {"supervisor.velocity_limit_mps" + f, "must be positive"};

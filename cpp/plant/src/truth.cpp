@@ -32,6 +32,10 @@ ConfigError apply_truth(const PlantTruth& t, MechanismParams& m, HydraulicParams
     const bool ok = std::isfinite(c.value) && (c.lo_open ? c.value > c.lo : c.value >= c.lo) && c.value <= c.hi;
     if (!ok) return {std::string("truth.") + c.key, range_error(c.value, c.range)};
   }
+  for (int i = 0; i < 2; ++i)
+    if (!(std::isfinite(t.displacement_offset_m(i)) && std::abs(t.displacement_offset_m(i)) <= 0.05))
+      return {std::string(i == 0 ? "truth.displacement_offset_m[0]" : "truth.displacement_offset_m[1]"),
+              range_error(t.displacement_offset_m(i), "[-0.05, 0.05] m")};
   const double ps = h.supply.supply_pressure_pa * t.supply_pressure;
   if (!(std::isfinite(t.supply_pressure) && ps > h.supply.tank_pressure_pa && ps < h.supply.relief_pressure_pa)) {
     std::ostringstream o;

@@ -25,11 +25,13 @@ double quantise(double v, double step) noexcept {
 Simulator::Simulator() { (void)configure(Plant(), Controller(), SensorParams{}, SimulationParams{}); }
 
 ConfigError Simulator::configure(const Plant& plant, const Controller& controller, const SensorParams& sensors,
-                                 const SimulationParams& sim, const SupervisorParams& supervisor) {
+                                 const SimulationParams& sim, const SupervisorParams& supervisor,
+                                 const Vector2& calibration_m) {
   auto nonneg = [](double v) { return std::isfinite(v) && v >= 0; };
   if (!nonneg(sensors.displacement_resolution_m)) return {"sensors.displacement_resolution_m", "must be >= 0"};
   if (!nonneg(sensors.displacement_noise_m)) return {"sensors.displacement_noise_m", "must be >= 0"};
   if (!sensors.displacement_offset_m.allFinite()) return {"sensors.displacement_offset_m", "must be finite"};
+  if (!calibration_m.allFinite()) return {"sensors.displacement_offset_m", "the calibration must be finite"};
   if (!nonneg(sensors.pressure_resolution_pa)) return {"sensors.pressure_resolution_pa", "must be >= 0"};
   if (!nonneg(sensors.pressure_noise_pa)) return {"sensors.pressure_noise_pa", "must be >= 0"};
   if (!sensors.pressure_offset_pa.allFinite()) return {"sensors.pressure_offset_pa", "must be finite"};
@@ -40,6 +42,7 @@ ConfigError Simulator::configure(const Plant& plant, const Controller& controlle
   plant_ = plant;
   supervisor_ = sup;
   sensors_ = sensors;
+  calibration_m_ = calibration_m;
   sim_ = sim;
   return {};
 }
@@ -55,7 +58,7 @@ ConfigError Simulator::configure(const SystemParams& p) {
   HydraulicParams true_hydraulics = p.hydraulics;
   if (ConfigError e = apply_truth(p.truth, true_mechanism, true_hydraulics)) return e;
   Plant plant;
-  if (p.truth.nominal()) {
+  if (p.truth.plant_nominal()) {
     if (ConfigError e = plant.configure(nominal, true_hydraulics)) return e;
   } else {
     // The true machine must itself be valid; a factor that breaks it is reported against [truth].
@@ -63,7 +66,9 @@ ConfigError Simulator::configure(const SystemParams& p) {
     if (ConfigError e = mechanism.configure(true_mechanism)) return {"truth", "gives an invalid plant: " + e.what()};
     if (ConfigError e = plant.configure(mechanism, true_hydraulics)) return {"truth", "gives an invalid plant: " + e.what()};
   }
-  return configure(plant, controller, p.sensors, p.simulation, p.supervisor);
+  SensorParams true_sensors = p.sensors;
+  true_sensors.displacement_offset_m += p.truth.displacement_offset_m;
+  return configure(plant, controller, true_sensors, p.simulation, p.supervisor, p.sensors.displacement_offset_m);
 }
 
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
@@ -76,8 +81,10 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
   Rng rng{sim.params().seed};
+  const Vector2 zero_error = sim.zero_error_m();
+  const Vector2& calibration = sim.calibration_m();
   const Vector2 s0 = sc.start != MotionState::kEngaged ? sup.park_lengths()
-                     : sc.start_where_read       ? Vector2(Vector2(s_ref[0], s_ref[1]) - sp.displacement_offset_m)
+                     : sc.start_where_read       ? Vector2(Vector2(s_ref[0], s_ref[1]) - zero_error)
                                                  : Vector2(s_ref[0], s_ref[1]);
   PlantState x;
   const Status st0 = plant.rest_state(s0, x);  // not real-time, once before the loop
@@ -90,7 +97,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   pin.valve = x.segment<2>(state::kSpool);  // the valve starts where the rest state holds it
   ServoState servo;
   // the controller starts from what its transducers read (noise aside), not from the true lengths
-  servo_reset(sup, servo, sc.start, Vector2(s0 + sp.displacement_offset_m));
+  servo_reset(sup, servo, sc.start, Vector2(s0 + zero_error));
   ServoInputs sin;
   ServoOutputs sout;
   MechanismData scratch, pose;
@@ -104,7 +111,8 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     ControllerInputs& cin = sin.controller;
     for (int i = 0; i < 2; ++i)
       cin.s_meas(i) = quantise(x(state::kS + i) + sp.displacement_offset_m(i) + sp.displacement_noise_m * rng.gauss(),
-                               sp.displacement_resolution_m);
+                               sp.displacement_resolution_m) -
+                      calibration(i);
     if (sc.sensor_stuck_at >= 0 && k >= sc.sensor_stuck_at) {
       if (k == sc.sensor_stuck_at) stuck_value = cin.s_meas(sc.stuck_axis);
       cin.s_meas(sc.stuck_axis) = stuck_value;
@@ -147,7 +155,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
         const double e = x(state::kS + i) - s_ref[2 * k + i];
         acc.tracking_sq_sum_m2(i) += e * e;
         acc.tracking_max_m(i) = std::max(acc.tracking_max_m(i), std::abs(e));
-        const double es = e + sp.displacement_offset_m(i);
+        const double es = e + zero_error(i);
         acc.servo_sq_sum_m2(i) += es * es;
         acc.servo_max_m(i) = std::max(acc.servo_max_m(i), std::abs(es));
       }

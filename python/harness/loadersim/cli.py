@@ -298,6 +298,59 @@ def cmd_identify(args: argparse.Namespace) -> int:
     return 0
 
 
+def cmd_zero(args: argparse.Namespace) -> int:
+    """Zero the length transducers on the end stops: write the sweep (reference and the configuration to run it
+    with), and from its log (or, without one, a run on the simulated plant) the zeroed configuration."""
+    from pathlib import Path
+
+    import numpy as np
+
+    from .harness.identify import read_log
+    from .harness.zeroing import estimate_zero, supervisor_for, zero_sensors, zeroing_sweep
+
+    cfg = _config(args)
+    sweep_args = {"creep_mps": args.creep_mm_s * 1e-3, "overtravel_m": args.overtravel_mm * 1e-3}
+    sweep = zeroing_sweep(cfg, **sweep_args)
+    out = Path(args.out)
+    out.mkdir(parents=True, exist_ok=True)
+    np.savetxt(
+        out / "sweep.csv",
+        np.column_stack([sweep.t, sweep.s]),
+        delimiter=",",
+        header="t,s1,s4",
+        comments="",
+        fmt="%.10g",
+    )
+    supervisor_for(cfg, sweep).to_toml(out / "sweep.toml")
+    if args.log:
+        z, source = estimate_zero(read_log(args.log), cfg, sweep), args.log
+    else:
+        z, source = zero_sensors(cfg, **sweep_args), "the simulated plant of the configuration"
+    toml = z.config.to_toml(out / "zeroed.toml")
+    keys = ("actuator", "end", "stop_m", "contact_at_s", "reading_m", "contact_force_n", "zero_error_m", "spread_m")
+    lines = [",".join(keys)] + [
+        ",".join(f"{r[k]:.9g}" if isinstance(r[k], float) else str(r[k]) for k in keys) for r in z.stops
+    ]
+    (out / "zeroing.csv").write_text("\n".join(lines) + "\n")
+    print(
+        f"zeroing sweep: {sweep.t[-1]:.1f} s, creep {args.creep_mm_s:g} mm/s, overtravel {args.overtravel_mm:g} mm; "
+        f"from {source}"
+    )
+    print(f"{'actuator':<10}{'stop':>6}{'stop, m':>9}{'contact force, kN':>19}{'zero error, mm':>16}{'spread, µm':>12}")
+    for r in z.stops:
+        print(
+            f"{r['actuator']:<10}{r['end']:>6}{r['stop_m']:>9.4f}{r['contact_force_n'] / 1e3:>19.2f}"
+            f"{1e3 * r['zero_error_m']:>+16.4f}{1e6 * r['spread_m']:>12.1f}"
+        )
+    print(
+        f"found {1e3 * z.found_m[0]:+.4f} / {1e3 * z.found_m[1]:+.4f} mm beyond the calibration (stroke check "
+        f"{1e3 * z.stroke_error_m[0]:+.4f} / {1e3 * z.stroke_error_m[1]:+.4f} mm); [sensors] displacement_offset_m = "
+        f"[{z.displacement_offset_m[0]:.7g}, {z.displacement_offset_m[1]:.7g}] m"
+    )
+    print(f"wrote {out / 'sweep.csv'}, {out / 'sweep.toml'}, {toml}, {out / 'zeroing.csv'}")
+    return 0
+
+
 def _bode(found, path) -> None:
     import matplotlib
 
@@ -417,6 +470,14 @@ def build_parser() -> argparse.ArgumentParser:
     idf.add_argument("--gains", help="a gain file laid over the config")
     idf.add_argument("--out", default="out/identify", help="output folder (default: out/identify)")
     idf.set_defaults(func=cmd_identify)
+    zr = sub.add_parser("zero", help="zero the length transducers on the end stops ([sensors] displacement_offset_m)")
+    zr.add_argument("--config", help="the rig's configuration (default: the embedded default)")
+    zr.add_argument("--gains", help="a gain file laid over the config")
+    zr.add_argument("--log", help="a loadersim-controller log of sweep.csv run with sweep.toml (default: simulate)")
+    zr.add_argument("--creep-mm-s", type=float, default=2.0, help="speed onto the stops, mm/s (default 2)")
+    zr.add_argument("--overtravel-mm", type=float, default=1.5, help="reference past each stop, mm (default 1.5)")
+    zr.add_argument("--out", default="out/zero", help="output folder (default: out/zero)")
+    zr.set_defaults(func=cmd_zero)
     return parser
 
 

@@ -138,9 +138,11 @@ _PLAN = [
     ("force_fraction", "force_fraction", "f"),
     ("lead_in_s", "lead_in_s", "f"),
 ]
-_TRUTH = [
+_TRUTH_FACTORS = [
     (k, k, "f") for k in ("payload", "bulk_modulus", "valve_gain", "friction", "supply_pressure", "valve_bandwidth")
 ]
+# not a factor: the length transducers' zero error beyond the [sensors] offsets (additive, m)
+_TRUTH = [*_TRUTH_FACTORS, ("displacement_offset_m", "displacement_offset_m", "v2")]
 TRUTH_KEYS = tuple(k for k, _, _ in _TRUTH)
 _SIMULATION = [
     ("plant_substeps", "plant_substeps", "i"),
@@ -171,6 +173,7 @@ _SUPERVISOR = [
         "stuck_samples",
         "stuck_valve_min",
         "overrun_budget_s",
+        "end_stop_overtravel_m",
     )
 ]
 
@@ -400,10 +403,11 @@ class Config:
         values raise ConfigFileError naming the key."""
         other = self.copy()
         truth = other.truth
+        kinds = {k: kind for k, _, kind in _TRUTH}
         for key, value in factors.items():
             if key not in TRUTH_KEYS:
                 raise ConfigFileError(f"truth.{key}: unknown key (known: {', '.join(TRUTH_KEYS)})")
-            setattr(truth, key, _convert(value, "f", f"truth.{key}"))
+            setattr(truth, key, _convert(value, kinds[key], f"truth.{key}"))
         try:  # the C++ range checks, the same ones Simulator and the controller binary apply
             _core.apply_truth(truth, other.mechanism, other.hydraulics)
         except ValueError as e:
@@ -412,8 +416,8 @@ class Config:
         return other
 
     def truth_dict(self) -> dict:
-        """The truth factors as a dict (key → factor)."""
-        return _dump(self.truth, _TRUTH)
+        """The truth factors as a dict (key → factor); the transducers' zero error is `truth.displacement_offset_m`."""
+        return _dump(self.truth, _TRUTH_FACTORS)
 
     def copy(self) -> Config:
         """An independent copy (the parameter objects are C++ values: copied through the dict form)."""

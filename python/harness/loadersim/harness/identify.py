@@ -6,14 +6,15 @@
   (``governor_limits``): if the amplitude asked would break one, the call says which and by how much.
 - :func:`identify` fits the four `[truth]` factors (payload, bulk modulus, valve gain, friction) to a closed-loop
   log by output error: the closed loop is simulated on the log's reference with a candidate plant (the
-  controller as configured, sensor noise off), and scipy.optimize.least_squares matches the simulated valve
+  controller as configured, the sensors without noise or quantisation), and scipy.optimize.least_squares,
+  started at the description, matches the simulated valve
   commands, chamber pressures and lengths to the logged ones. It reads only what a rig logs: the reference, the
   measured lengths, the measured pressures and the valve commands (``SimulationResult``, or the controller
   binary's CSV log read back by :func:`read_log`).
 
-The confidence intervals come from the Jacobian at the optimum, s²·(JᵀJ)⁻¹, widened by the residuals'
-autocorrelation (Bartlett's effective sample count), since neighbouring samples of a closed-loop log are not
-independent. docs/controller.md gives the acceptance figures.
+The confidence intervals are the wider of the Jacobian's at the optimum, s²·(JᵀJ)⁻¹, widened by the residuals'
+autocorrelation (Bartlett's effective sample count, since neighbouring samples of a closed-loop log are not
+independent), and a block jackknife. docs/controller.md gives the acceptance and coverage figures.
 """
 
 from __future__ import annotations
@@ -178,10 +179,14 @@ def _log_of(result) -> dict:
 def _simulate(cfg: Config, factors: dict, log: dict):
     from ..simulator import Simulator
 
-    # the sensor model without its noise: the misfit is then smooth in the factors
+    # The sensor model without its noise and without its quantisation: both are measurement errors of zero mean,
+    # and a quantised model makes the misfit a staircase in the factors (steps of about 0.1 % in friction at the
+    # 1 µm and 100 Pa resolutions), which the finite-difference Jacobian reads as local minima.
     c = cfg.with_truth(**factors)
     c.sensors.displacement_noise_m = 0.0
     c.sensors.pressure_noise_pa = 0.0
+    c.sensors.displacement_resolution_m = 0.0
+    c.sensors.pressure_resolution_pa = 0.0
     t = log["t"] - log["t"][0]
     return Simulator(c).run(t, log["s_ref"])
 
@@ -222,16 +227,15 @@ def identify(
 ) -> Identified:
     """Fit the plant's payload, bulk modulus, valve gain and friction (factors on `cfg`'s description) to the
     closed-loop log `result` (a SimulationResult, or :func:`read_log`'s dict). `start`: initial factors (default
-    all 1, friction from the two best points of a coarse scan). The first `skip_s` of the log is left out of the
+    all 1, the description). The first `skip_s` of the log is left out of the
     misfit; every `decimate`-th sample is used; each fit stops after `max_iterations` steps (each costs five
     simulations of the closed loop: the point and a finite-difference Jacobian), each jackknife refit, started at
     the estimate, after three.
 
     The 95 % intervals are the wider of two: the Jacobian's, s²·(JᵀJ)⁻¹ with the residuals' effective sample count;
     and a block jackknife, the fit repeated with each of `blocks` consecutive stretches of the log left out, which
-    also holds what the log's noise does through the closed loop. Neither holds a bias of the fit itself: on the
-    acceptance truths the estimates land within 1 % (payload) and 3 % (friction) of the truth, sometimes outside
-    these intervals (docs/controller.md)."""
+    also holds what the log's noise does through the closed loop. Their coverage is measured over random truths
+    and noise by scripts/identify_coverage.py (docs/controller.md)."""
     from scipy.optimize import least_squares
 
     cfg = Config.default() if cfg is None else cfg
@@ -276,15 +280,7 @@ def identify(
             max_nfev=max_nfev,
         )
 
-    if start is None:
-        # The misfit has a valley along friction against valve gain, with local minima: fit from the two best
-        # points of a coarse friction scan (the widest-spread factor; the others nominal), keep the lower misfit.
-        scan = [0.5, 0.7, 1.0, 1.4, 2.0]
-        costs = [float(np.sum(residual(np.array([1.0, 1.0, 1.0, fr]), samples) ** 2)) for fr in scan]
-        starts = [np.array([1.0, 1.0, 1.0, scan[i]]) for i in np.argsort(costs)[:2]]
-    else:
-        starts = [x0]
-    sol = min((fit(samples, x, max_nfev=max_iterations) for x in starts), key=lambda r: r.cost)
+    sol = fit(samples, x0, max_nfev=max_iterations)
     est = dict(zip(PARAMETERS, sol.x, strict=True))
     # the Jacobian's intervals, widened for the residuals' autocorrelation
     r = sol.fun

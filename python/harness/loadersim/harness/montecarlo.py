@@ -32,13 +32,15 @@ from ..settings import Config
 __all__ = ["DISTRIBUTIONS", "MonteCarloResult", "default_reference", "draw_truth", "montecarlo", "run_batch"]
 
 # The distributions of the true plant and of the transducers' zero errors, per run. Truth factors are on the
-# configuration's description, as in [truth]; offsets are added to the true value by the sensor model.
+# configuration's description, as in [truth]; the length offsets are the zero errors left after commissioning
+# ([truth] displacement_offset_m, beyond [sensors]), the pressure offsets added to the true value by the sensor
+# model.
 DISTRIBUTIONS = {
     "payload": ("uniform", 0.8, 1.2),  # platform mass and inertia: the cab's fit-out, the operator, a seat
     "bulk_modulus": ("uniform", 0.6, 1.4),  # effective βe: air in the oil, hose compliance, temperature
     "valve_gain": ("normal", 1.0, 0.05),  # rated flow: the servo valves' ±5 % (1σ) production spread
     "friction": ("uniform", 0.5, 2.0),  # seal friction: run-in, temperature, wear
-    "displacement_offset_m": ("normal", 0.0, 0.2e-3),  # each length transducer's zero error (1σ), m
+    "displacement_offset_m": ("normal", 0.0, 0.2e-3),  # each length transducer's residual zero error (1σ), m
     "pressure_offset_pa": ("normal", 0.0, 0.3e5),  # each chamber pressure transducer's zero error (1σ), Pa
 }
 TRUTH_DRAWN = ("payload", "bulk_modulus", "valve_gain", "friction")
@@ -107,7 +109,7 @@ def run_batch(cfg_doc: dict, reference: dict, draws: list[dict]) -> list[dict]:
     for d in draws:
         doc = copy.deepcopy(cfg_doc)
         doc["truth"].update({k: d[k] for k in TRUTH_DRAWN})
-        doc["sensors"]["displacement_offset_m"] = d["displacement_offset_m"]
+        doc["truth"]["displacement_offset_m"] = d["displacement_offset_m"]  # beyond the commissioned zero
         doc["sensors"]["pressure_offset_pa"] = d["pressure_offset_pa"]
         c = Config.from_dict(doc, source="montecarlo draw")
         truths.append(c.truth)

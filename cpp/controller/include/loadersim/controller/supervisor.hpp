@@ -42,6 +42,10 @@ constexpr std::uint32_t kFaultsLoopLost = kFaultInputNonFinite | kFaultDisplacem
 struct SupervisorParams {
   Vector2 soft_min_m = Vector2::Zero();       // 0 → workspace lengths less 2 mm (set by configure)
   Vector2 soft_max_m = Vector2::Zero();       // 0 → workspace lengths plus 2 mm
+  // Commissioning only (sensor zeroing, loadersim.harness.zeroing): the soft limits may lie this far past the
+  // end stops, so that a reference can drive a cylinder onto its stop whatever its transducer's zero error.
+  // 0 in service: the soft limits then lie inside the end stops. In [0, 0.005], m.
+  double end_stop_overtravel_m = 0.0;
   Vector2 velocity_limit_mps{0.8, 0.6};
   Vector2 accel_limit_mps2{40.0, 30.0};
   double park_accel_at_com_g = 0.3;           // bound on the acceleration of O_k while parking

@@ -6,6 +6,8 @@
 // tolerance, seal wear, the pump's compensator setting.
 #pragma once
 
+#include <Eigen/Core>
+
 #include "loadersim/hydraulics/params.hpp"
 #include "loadersim/kinematics/params.hpp"
 #include "loadersim/kinematics/status.hpp"
@@ -19,11 +21,16 @@ struct PlantTruth {
   double friction = 1.0;         // Coulomb, static and viscous friction of both cylinders, in [0, 10]
   double supply_pressure = 1.0;  // supply pressure; must stay between the tank and the relief pressure
   double valve_bandwidth = 1.0;  // spool bandwidth of both valves, in [0.1, 10]
+  // Not a factor: the length transducers' zero error beyond the [sensors] offsets the rig is commissioned with
+  // (additive, m; |value| <= 0.05). The controller subtracts the [sensors] offsets; this much is left over.
+  Eigen::Vector2d displacement_offset_m = Eigen::Vector2d::Zero();
 
-  bool nominal() const noexcept {
+  /// The mechanism and hydraulics are as described (every factor 1); the sensor offset aside.
+  bool plant_nominal() const noexcept {
     return payload == 1.0 && bulk_modulus == 1.0 && valve_gain == 1.0 && friction == 1.0 && supply_pressure == 1.0 &&
            valve_bandwidth == 1.0;
   }
+  bool nominal() const noexcept { return plant_nominal() && displacement_offset_m.isZero(0.0); }
 };
 
 /// Checks the factors (finite, within their ranges; the true supply between the nominal tank and relief

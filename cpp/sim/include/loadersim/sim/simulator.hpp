@@ -15,10 +15,12 @@
 
 namespace loadersim {
 
+/// The simulated transducers. The length reading is quantise(s + displacement_offset_m + noise); the I/O layer then
+/// subtracts the calibration (Simulator::calibration_m) before the controller sees it.
 struct SensorParams {
   double displacement_resolution_m = 1e-6;       // quantisation step of the length transducers
   double displacement_noise_m = 2e-6;            // standard deviation, white
-  Vector2 displacement_offset_m = Vector2::Zero();
+  Vector2 displacement_offset_m = Vector2::Zero();  // the transducers' zero: what they read at the true length 0, m
   double pressure_resolution_pa = 100.0;
   double pressure_noise_pa = 0.1e5;              // 0.1 bar standard deviation
   Eigen::Vector4d pressure_offset_pa = Eigen::Vector4d::Zero();
@@ -35,7 +37,7 @@ struct SimulationParams {
 struct SimulationLog {
   double* s = nullptr;            // (N, 2) actual lengths, m
   double* s_dot = nullptr;        // (N, 2), m/s
-  double* s_measured = nullptr;   // (N, 2), m
+  double* s_measured = nullptr;   // (N, 2) the length readings the controller works on (calibrated), m
   double* force = nullptr;        // (N, 2) A1·p1 − A2·p2, N
   double* force_demand = nullptr; // (N, 2), N
   double* force_ff = nullptr;     // (N, 2) the controller's inverse-dynamics feed-forward k_id·F_id, N
@@ -55,8 +57,8 @@ struct SimulationLog {
 /// Commands and injected faults at given samples (−1: never), for tests and studies.
 struct Scenario {
   MotionState start = MotionState::kEngaged;  // kEngaged: at rest at s_ref[0]; kParked: at park, engage needed
-  bool start_where_read = false;  // kEngaged: at rest where the length transducers read s_ref[0] (the true
-                                  // lengths s_ref[0] − displacement offset), as a loop that has been following
+  bool start_where_read = false;  // kEngaged: at rest where the calibrated readings are s_ref[0] (the true
+                                  // lengths s_ref[0] − zero error), as a loop that has been following
   int engage_at = -1, park_at = -1, off_at = -1, reset_at = -1, hold_at = -1;
   int supply_lost_at = -1;                 // the pump stops
   int sensor_stuck_at = -1, stuck_axis = 0;  // a length reading freezes
@@ -75,8 +77,9 @@ struct SimulationSummary {
   int engaged_samples = 0;                          // samples that ended in ENGAGED
   Vector2 tracking_sq_sum_m2 = Vector2::Zero();     // Σ (s − s_ref)² over the ENGAGED samples, true lengths, m²
   Vector2 tracking_max_m = Vector2::Zero();         // max |s − s_ref| over them, m
-  // The same for the loop's own error, s + displacement offset − s_ref: what the controller works on, without the
-  // transducers' noise and quantisation. It differs from the tracking error by the zero error alone.
+  // The same for the loop's own error, s + zero error − s_ref: what the controller works on, without the
+  // transducers' noise and quantisation. It differs from the tracking error by the zero error alone
+  // (Simulator::zero_error_m).
   Vector2 servo_sq_sum_m2 = Vector2::Zero();
   Vector2 servo_max_m = Vector2::Zero();
   double peak_pressure_pa = 0.0;                    // highest true chamber pressure of any sample, Pa
@@ -106,22 +109,31 @@ struct SystemParams {
 class Simulator {
  public:
   Simulator();
-  /// Adopts a plant (the truth) and a controller (with its own model); validates the rest. Not real-time.
+  /// Adopts a plant (the truth) and a controller (with its own model); validates the rest. `sensors` are the true
+  /// transducers; `calibration_m` the length zero the I/O layer subtracts from their readings (what commissioning
+  /// found), so that the loop sees an error of sensors.displacement_offset_m − calibration_m. Not real-time.
   ConfigError configure(const Plant& plant, const Controller& controller, const SensorParams& sensors,
-                        const SimulationParams& sim, const SupervisorParams& supervisor = SupervisorParams{});
+                        const SimulationParams& sim, const SupervisorParams& supervisor = SupervisorParams{},
+                        const Vector2& calibration_m = Vector2::Zero());
   /// Builds both sides from one description: the ServoModel and the Controller from the nominal mechanism and
-  /// hydraulics, the Plant from the same scaled by `truth`. Errors name the TOML field ("truth.payload", …).
+  /// hydraulics, the Plant from the same scaled by `truth`. The [sensors] offsets are the commissioned zero: the
+  /// simulated transducers read with those plus truth.displacement_offset_m, and the I/O layer subtracts the
+  /// [sensors] offsets. Errors name the TOML field ("truth.payload", …).
   ConfigError configure(const SystemParams& params);
   const Plant& plant() const noexcept { return plant_; }
   const Controller& controller() const noexcept { return supervisor_.controller(); }
   const Supervisor& supervisor() const noexcept { return supervisor_; }
   const SensorParams& sensors() const noexcept { return sensors_; }
   const SimulationParams& params() const noexcept { return sim_; }
+  const Vector2& calibration_m() const noexcept { return calibration_m_; }
+  /// The zero error the loop sees: the transducers' offsets less the calibration, m.
+  Vector2 zero_error_m() const noexcept { return sensors_.displacement_offset_m - calibration_m_; }
 
  private:
   Plant plant_;
   Supervisor supervisor_;
   SensorParams sensors_;
+  Vector2 calibration_m_ = Vector2::Zero();
   SimulationParams sim_;
 };
 
