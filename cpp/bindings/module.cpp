@@ -797,16 +797,7 @@ PYBIND11_MODULE(_core, mod) {
              {
                py::gil_scoped_release release;
                st = simulate(sim, static_cast<int>(n), r, rd, rdd, log, &failed, sc, &summary);
-               if (st != Status::kOk && failed >= 0) {  // rows from the failed sample on were not computed
-                 const double nan = std::numeric_limits<double>::quiet_NaN();
-                 for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.force_ff,
-                                   log.valve, log.s_ref_applied})
-                   std::fill(p + 2 * failed, p + 2 * n, nan);
-                 std::fill(log.pressure + 4 * failed, log.pressure + 4 * n, nan);
-                 std::fill(log.pressure_measured + 4 * failed, log.pressure_measured + 4 * n, nan);
-                 for (double* p : {log.supply_power, log.supply_flow, log.roll, log.pitch, log.supply_pressure_measured})
-                   std::fill(p + failed, p + n, nan);
-               }
+               // every row is written: a plant failure's rows are NaN from its sample on (simulate())
              }
              py::dict out;
              out["s"] = s;

@@ -335,5 +335,44 @@ TEST(ClosedLoop, SummaryFiguresEqualTheLogsAndABatchEqualsItsRuns) {
   EXPECT_EQ(sums[0].samples, n);
 }
 
+
+// A plant failure ends the run, and every row after it says so: NaN in the numeric channels, the state and the
+// fault word as they were; nothing is left as the caller's buffer held it.
+TEST(ClosedLoop, APlantFailureEndsTheRunAndFillsEveryRowAfterIt) {
+  const Simulator sim = make_sim(true);
+  const int n = 2000, at = 1200;
+  const Reference r = steps(n, sim.controller().dt_s());
+  constexpr double kUnset = 12345.0;
+  std::vector<double> s(2 * n, kUnset), valve(2 * n, kUnset), pressure(4 * n, kUnset), roll(n, kUnset),
+      power(n, kUnset);
+  std::vector<std::uint8_t> state(n, 0xAB);
+  std::vector<std::uint32_t> faults(n, 0xABCDu);
+  SimulationLog log;
+  log.s = s.data(), log.valve = valve.data(), log.pressure = pressure.data(), log.roll = roll.data();
+  log.supply_power = power.data(), log.state = state.data(), log.faults = faults.data();
+  Scenario sc;
+  sc.valve_nan_at = at;  // the command reaching valve 1 is corrupted from there on
+  int failed = -2;
+  SimulationSummary sum;
+  const Status st = simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), log, &failed, sc, &sum);
+  EXPECT_EQ(st, Status::kNonFiniteInput);
+  EXPECT_EQ(failed, at);
+  EXPECT_EQ(sum.failed_at, at);
+  EXPECT_EQ(sum.samples, at);
+  for (int k = 0; k < n; ++k) {
+    const bool after = k >= at;
+    for (int i = 0; i < 2; ++i) {
+      EXPECT_EQ(std::isnan(s[2 * k + i]), after) << k;
+      EXPECT_EQ(std::isnan(valve[2 * k + i]), after) << k;
+    }
+    for (int j = 0; j < 4; ++j) EXPECT_EQ(std::isnan(pressure[4 * k + j]), after) << k;
+    EXPECT_EQ(std::isnan(roll[k]), after) << k;
+    EXPECT_EQ(std::isnan(power[k]), after) << k;
+    EXPECT_EQ(state[k], static_cast<std::uint8_t>(MotionState::kEngaged)) << k;  // it never left ENGAGED
+    EXPECT_EQ(faults[k], 0u) << k;
+    if (HasFailure()) break;  // one sample's report is enough
+  }
+}
+
 }  // namespace
 }  // namespace loadersim::test

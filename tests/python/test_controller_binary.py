@@ -273,7 +273,8 @@ def test_zeroing_from_the_command_line(exe, root, tmp_path):
     assert list(zeroed.sensors.displacement_offset_m) == pytest.approx([0.0006, -0.0003], abs=20e-6)
     table = np.genfromtxt(zeroed_dir / "zeroing.csv", delimiter=",", names=True, dtype=None, encoding=None)
     assert len(table) == 4 and set(table["end"]) == {"min", "max"}
-    assert run(exe, root, out / "sweep.csv", tmp_path / "z.csv", config=zeroed_dir / "zeroed.toml").returncode == 2
+    service = run(exe, root, out / "sweep.csv", tmp_path / "z.csv", config=zeroed_dir / "zeroed.toml")
+    assert service.returncode == 2 and "outside the workspace" in service.stderr  # zeroed: back in service
     assert (
         subprocess.run(
             [str(exe), "--config", str(zeroed_dir / "zeroed.toml"), "--print-config"], capture_output=True, text=True

@@ -51,7 +51,7 @@ def test_the_sweep_is_slow_and_passes_each_stop_by_its_overtravel(cfg):
     with pytest.raises(ValueError, match="overtravel_m"):
         zeroing_sweep(cfg, overtravel_m=0.01)
     with pytest.raises(ValueError, match="approach_m"):
-        zeroing_sweep(cfg, approach_m=0.001, overtravel_m=0.0015)
+        zeroing_sweep(cfg, approach_m=0.002, overtravel_m=0.0015)
 
 
 @pytest.mark.parametrize(
@@ -93,12 +93,45 @@ def test_a_zero_error_beyond_the_overtravel_is_refused(cfg):
     assert z.found_m[0] == pytest.approx(2.5e-3, abs=TOLERANCE_M)
 
 
-def test_estimate_zero_refuses_a_log_of_another_run(cfg):
+def test_the_estimate_does_not_lean_on_the_described_stop_stiffness(cfg):
+    # The stop gives about 1 mm under the dwell's contact force: corrected with a stiffness 30 % off, the zero
+    # would be some 0.3 mm off. The fitted line finds the stop's stiffness itself.
+    rig = cfg.with_truth(displacement_offset_m=[3e-4, -2e-4])
+    z = zero_sensors(rig)
+    soft = cfg.copy()
+    cylinders = soft.hydraulics.cylinder
+    for c in cylinders:
+        c.end_stop_stiffness_npm *= 0.7
+    soft.hydraulics.cylinder = cylinders
+    assert soft.hydraulics.cylinder[0].end_stop_stiffness_npm == pytest.approx(0.7 * 2e7)
+    z_soft = estimate_zero(z.log, soft, zeroing_sweep(cfg))
+    np.testing.assert_allclose(z_soft.found_m, [3e-4, -2e-4], atol=TOLERANCE_M)
+    np.testing.assert_allclose(z_soft.found_m, z.found_m, atol=1e-9)
+    for r in z.stops:
+        assert r["stop_stiffness_npm"] == pytest.approx(2e7, rel=0.05)  # the plant's, found
+        assert abs(r["contact_force_n"]) > 5e3  # a give of 0.25 mm or more, corrected
+
+
+def test_estimate_zero_refuses_a_log_of_another_run_or_a_faulted_sweep(cfg):
     sw = zeroing_sweep(cfg)
     exc = excitation(cfg, 6.0)
     res = loadersim.Simulator(cfg).run(exc.t, exc.s, exc.s_dot, exc.s_ddot)
     with pytest.raises(ValueError, match="not a log of this sweep"):
         estimate_zero(res, cfg, sw)
+    z = zero_sensors(cfg)
+    other = dict(z.log, s_ref=z.log["s_ref"] + 1e-5)
+    with pytest.raises(ValueError, match="reference is not the zeroing sweep's"):
+        estimate_zero(other, cfg, sw)
+    faults = np.zeros(sw.t.size, dtype=np.int64)
+    faults[30000:] = 1 << 7  # following_error from 15 s on
+    with pytest.raises(ValueError, match=r"faulted at t = 15.000 s \(following_error\)"):
+        estimate_zero(dict(z.log, faults=faults), cfg, sw)
+    state = np.full(sw.t.size, STATES.index("ENGAGED"))
+    state[40000:] = STATES.index("PARKING")
+    with pytest.raises(ValueError, match=r"left ENGAGED at t = 20.000 s \(PARKING\)"):
+        estimate_zero(dict(z.log, state=state), cfg, sw)
+    with pytest.raises(ValueError, match="must take at least 1 s at creep_mps"):
+        zeroing_sweep(cfg, creep_mps=0.005)
 
 
 def test_the_overtravel_is_a_commissioning_setting(cfg):

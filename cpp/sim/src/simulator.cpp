@@ -20,6 +20,23 @@ double quantise(double v, double step) noexcept {
   return step * r;
 }
 
+// Rows [from, n) of a run the plant could not go on with: the numeric channels NaN, the state and fault word as
+// they were when it stopped.
+void fill_stopped_rows(const SimulationLog& log, int from, int n, std::uint8_t state, std::uint32_t faults) noexcept {
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  auto fill = [&](double* p, int width) {
+    if (p) std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n, nan);
+  };
+  for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.force_ff, log.valve,
+                    log.s_ref_applied})
+    fill(p, 2);
+  fill(log.pressure, 4);
+  fill(log.pressure_measured, 4);
+  for (double* p : {log.supply_pressure_measured, log.supply_power, log.supply_flow, log.roll, log.pitch}) fill(p, 1);
+  if (log.state) std::fill(log.state + from, log.state + n, state);
+  if (log.faults) std::fill(log.faults + from, log.faults + n, faults);
+}
+
 }  // namespace
 
 Simulator::Simulator() { (void)configure(Plant(), Controller(), SensorParams{}, SimulationParams{}); }
@@ -140,12 +157,16 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
       log.valve[2 * k] = pin.valve(0);
       log.valve[2 * k + 1] = pin.valve(1);
     }
+    if (sc.valve_nan_at >= 0 && k >= sc.valve_nan_at) pin.valve(0) = std::numeric_limits<double>::quiet_NaN();
     const Status sp_st =
         step(plant, pdata, x, pin, dt, sim.params().plant_substeps, sim.params().mechanism_update, sim.params().integrator);
     if (sp_st != Status::kOk || (sc_st != Status::kOk && result == Status::kOk)) {
       if (failed_at && *failed_at < 0) *failed_at = k;
       result = sp_st != Status::kOk ? sp_st : sc_st;
-      if (sp_st != Status::kOk) break;  // the plant cannot go on; a controller failure is held by the supervisor
+      if (sp_st != Status::kOk) {  // the plant cannot go on; a controller failure is held by the supervisor
+        fill_stopped_rows(log, k, n, static_cast<std::uint8_t>(servo.report.state), servo.report.faults);
+        break;
+      }
     }
     pin.valve = sout.controller.valve;
     ++acc.samples;
@@ -177,10 +198,10 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     if (log.state) log.state[k] = static_cast<std::uint8_t>(servo.report.state);
     if (log.faults) log.faults[k] = servo.report.faults;
     if (log.roll || log.pitch) {
-      if (forward(plant.mechanism(), pose, x.segment<2>(state::kS)) == Status::kOk) {
-        if (log.roll) log.roll[k] = pose.roll_rad;
-        if (log.pitch) log.pitch[k] = pose.pitch_rad;
-      }
+      const bool assembled = forward(plant.mechanism(), pose, x.segment<2>(state::kS)) == Status::kOk;
+      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+      if (log.roll) log.roll[k] = assembled ? pose.roll_rad : nan;
+      if (log.pitch) log.pitch[k] = assembled ? pose.pitch_rad : nan;
     }
   }
   if (summary) {

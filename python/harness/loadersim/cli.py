@@ -310,7 +310,10 @@ def cmd_zero(args: argparse.Namespace) -> int:
 
     cfg = _config(args)
     sweep_args = {"creep_mps": args.creep_mm_s * 1e-3, "overtravel_m": args.overtravel_mm * 1e-3}
-    sweep = zeroing_sweep(cfg, **sweep_args)
+    try:
+        sweep = zeroing_sweep(cfg, **sweep_args)
+    except ValueError as e:  # restated for the flags, which are in mm and mm/s
+        raise ValueError(f"--creep-mm-s {args.creep_mm_s:g} / --overtravel-mm {args.overtravel_mm:g}: {e}") from None
     out = Path(args.out)
     out.mkdir(parents=True, exist_ok=True)
     np.savetxt(
@@ -327,7 +330,18 @@ def cmd_zero(args: argparse.Namespace) -> int:
     else:
         z, source = zero_sensors(cfg, **sweep_args), "the simulated plant of the configuration"
     toml = z.config.to_toml(out / "zeroed.toml")
-    keys = ("actuator", "end", "stop_m", "contact_at_s", "reading_m", "contact_force_n", "zero_error_m", "spread_m")
+    keys = (
+        "actuator",
+        "end",
+        "stop_m",
+        "contact_at_s",
+        "reading_m",
+        "contact_force_n",
+        "zero_error_m",
+        "stop_stiffness_npm",
+        "described_stiffness_npm",
+        "spread_m",
+    )
     lines = [",".join(keys)] + [
         ",".join(f"{r[k]:.9g}" if isinstance(r[k], float) else str(r[k]) for k in keys) for r in z.stops
     ]
@@ -336,11 +350,14 @@ def cmd_zero(args: argparse.Namespace) -> int:
         f"zeroing sweep: {sweep.t[-1]:.1f} s, creep {args.creep_mm_s:g} mm/s, overtravel {args.overtravel_mm:g} mm; "
         f"from {source}"
     )
-    print(f"{'actuator':<10}{'stop':>6}{'stop, m':>9}{'contact force, kN':>19}{'zero error, mm':>16}{'spread, µm':>12}")
+    print(
+        f"{'actuator':<10}{'stop':>6}{'stop, m':>9}{'contact force, kN':>19}{'zero error, mm':>16}"
+        f"{'stop k, MN/m':>14}{'spread, µm':>12}"
+    )
     for r in z.stops:
         print(
             f"{r['actuator']:<10}{r['end']:>6}{r['stop_m']:>9.4f}{r['contact_force_n'] / 1e3:>19.2f}"
-            f"{1e3 * r['zero_error_m']:>+16.4f}{1e6 * r['spread_m']:>12.1f}"
+            f"{1e3 * r['zero_error_m']:>+16.4f}{r['stop_stiffness_npm'] / 1e6:>14.2f}{1e6 * r['spread_m']:>12.1f}"
         )
     print(
         f"found {1e3 * z.found_m[0]:+.4f} / {1e3 * z.found_m[1]:+.4f} mm beyond the calibration (stroke check "

@@ -46,7 +46,7 @@ class SimulationResult:
     t: np.ndarray  # (N,) s
     s: np.ndarray  # (N, 2) actual lengths, m
     s_dot: np.ndarray  # (N, 2) actual velocities, m/s
-    s_measured: np.ndarray  # (N, 2) m
+    s_measured: np.ndarray  # (N, 2) the length readings the controller works on ([sensors] zero subtracted), m
     s_ref: np.ndarray  # (N, 2) the reference as given, m
     s_ref_applied: np.ndarray  # (N, 2) after the supervisor's limits, m
     force: np.ndarray  # (N, 2) A1·p1 − A2·p2, N
@@ -63,7 +63,8 @@ class SimulationResult:
     state: np.ndarray  # (N,) motion state codes (see STATES)
     faults: np.ndarray  # (N,) latched fault word
     status: str = "ok"  # "ok", or the status the run stopped on
-    failed_at: int = -1  # the sample it stopped at (rows from there on are NaN), or −1
+    failed_at: int = -1  # sample of the first non-ok status, or −1; a plant failure ends the run there (its rows
+    # from there on NaN, state and faults as at that sample), a controller failure is held by the supervisor
     events: dict = field(default_factory=dict)  # limiting counters, final state, fault word
 
     @property
@@ -163,6 +164,7 @@ class Simulator:
                     "state",
                     "faults",
                     "status",
+                    "failed_at",
                     "events",
                 )
             },

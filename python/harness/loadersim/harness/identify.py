@@ -134,7 +134,8 @@ class Identified:
 
 def read_log(path) -> dict:
     """A closed-loop log written by ``loadersim-controller --out`` read back: t, s_ref, s_measured,
-    pressure_measured, valve (the columns :func:`identify` uses). Missing columns are an error naming them."""
+    pressure_measured, valve (the columns :func:`identify` uses), and state and faults where the log has them.
+    Missing columns are an error naming them."""
     from pathlib import Path
 
     path = Path(path)
@@ -161,6 +162,9 @@ def read_log(path) -> dict:
     data = np.atleast_2d(data)
     out = {k: data[:, [header.index(c) for c in cols]] for k, cols in need.items()}
     out["t"] = out["t"][:, 0]
+    for k in ("state", "faults"):  # the supervisor's, when the log has them (the binary's does)
+        if k in header:
+            out[k] = data[:, header.index(k)].astype(np.int64)
     return out
 
 

@@ -8,16 +8,17 @@ ends at rest with cosine-blended velocity, far inside the planner's velocity and
 supervisor runs it with ``end_stop_overtravel_m`` (commissioning only) so that the reference may pass the stops.
 
 :func:`estimate_zero` reads the zero errors off the log of that run, from what a rig logs (the calibrated length
-readings and the chamber pressures). The first sample the reading stops following the creep is the contact. The
-stop is stiff but not rigid: pressed on with the contact force F_c it gives F_c / k_stop (k_stop the described
-``end_stop_stiffness_npm``), and F_c is the measured hydraulic force A_cap·p_cap − A_rod·p_rod less its value
-while creeping just before the contact (the load, friction and cushion then; unchanged at contact but for the
-friction's and the cushion's share of a creep this slow). So each sample in contact gives
+readings and the chamber pressures). The contact is where the measured hydraulic force A_cap·p_cap − A_rod·p_rod
+leaves its creeping value F_creep (the load, friction and cushion then; unchanged at contact but for the
+friction's and the cushion's share of a creep this slow) towards the stop. The stop is stiff but not rigid:
+pressed on with the contact force F − F_creep it gives (F − F_creep)/k_stop, so in contact
 
-    zero error = reading − stop − (F − F_creep) / k_stop,
+    reading = stop + zero error + (F − F_creep) / k_stop,
 
-and the estimate is the median over the contact. Each stop gives one estimate per transducer; their mean is the
-zero error, their difference a check of the transducer's gain against the described stroke (reported, not used).
+a straight line in the force. Its intercept, fitted over the contact, is stop + zero error, and its slope gives the
+stop's stiffness, so the estimate does not lean on the described ``end_stop_stiffness_npm`` (reported beside
+it). Each stop gives one estimate per transducer; their mean is the zero error, their difference a check of the
+transducer's gain against the described stroke (reported, not used).
 
 :func:`zero_sensors` runs the sweep on the simulated plant (the configuration's [truth], with any injected zero
 error) and estimates; its ``config`` is the configuration with [sensors] ``displacement_offset_m`` updated (the
@@ -52,7 +53,7 @@ class Sweep:
 
 def _blend_move(distance_m: float, speed_mps: float, blend_s: float, dt_s: float) -> np.ndarray:
     """Positions (from 0 to `distance_m`, sign included) of a move at constant `speed_mps` whose speed rises
-    and falls along half-cosines of `blend_s`: at rest at both ends, acceleration ≤ π·v / (2·blend_s)."""
+    and falls along half-cosines of `blend_s` (shorter for a move too short for both): at rest at both ends."""
     d = abs(distance_m)
     if d == 0:
         return np.zeros(1)
@@ -97,8 +98,11 @@ def zeroing_sweep(
     ):
         if not (isinstance(v, int | float) and math.isfinite(v) and lo <= v <= hi):
             raise ValueError(f"{name} must be in [{lo:g}, {hi:g}], got {v!r}")
-    if approach_m <= overtravel_m:
-        raise ValueError(f"approach_m ({approach_m:g} m) must exceed overtravel_m ({overtravel_m:g} m)")
+    if (approach_m - overtravel_m) / creep_mps < 1.0:
+        raise ValueError(
+            f"approach_m − overtravel_m ({approach_m - overtravel_m:g} m) must take at least 1 s at creep_mps "
+            f"({creep_mps:g} m/s): the estimate reads the creeping force before any contact the zero error allows"
+        )
     dt = 1.0 / float(cfg.controller.rate_hz)
     mech = Mechanism(cfg.mechanism)
     centre = np.asarray(mech.inverse(float(pose[0]), float(pose[1])), dtype=float).reshape(2)
@@ -163,7 +167,7 @@ def supervisor_for(cfg: Config, sweep: Sweep) -> Config:
 class Zeroing:
     displacement_offset_m: np.ndarray  # (2,) the new [sensors] displacement_offset_m: calibration + found, m
     found_m: np.ndarray  # (2,) the zero error the sweep found beyond the calibration it ran with, m
-    stops: list  # per stop: axis, end, stop_m, reading_m, contact_force_n, zero_error_m, spread_m, samples
+    stops: list  # per stop: actuator, end, stop_m, reading_m, contact_force_n, zero_error_m, stiffness, spread_m
     stroke_error_m: np.ndarray  # (2,) upper-stop estimate less lower-stop estimate: a gain check, m
     config: Config  # `cfg` with [sensors] displacement_offset_m updated and the [truth] zero error cleared
     log: dict = field(default_factory=dict)  # the run's t, s_ref, s_measured, pressure_measured (zero_sensors)
@@ -183,11 +187,28 @@ def estimate_zero(log, cfg: Config, sweep: Sweep, *, contact_force_n: float = 30
     """The zero errors from the log of `sweep` run on the rig configured by `cfg` (a SimulationResult, or
     :func:`loadersim.harness.identify.read_log`'s dict). Raises ValueError naming the stop where the reading shows
     no contact (a zero error beyond the overtravel, or a log of another run)."""
-    get = (lambda k: log[k]) if isinstance(log, dict) else (lambda k: getattr(log, k))
+    from ..simulator import STATES, fault_names
+
+    get = (lambda k: log.get(k)) if isinstance(log, dict) else (lambda k: getattr(log, k, None))
     t, r, p = np.asarray(get("t")), np.asarray(get("s_measured")), np.asarray(get("pressure_measured"))
     dt = 1.0 / float(cfg.controller.rate_hz)
     if t.size != sweep.t.size:
         raise ValueError(f"the log has {t.size} samples, the zeroing sweep {sweep.t.size}: not a log of this sweep")
+    s_ref = get("s_ref")
+    if s_ref is not None and np.max(np.abs(np.asarray(s_ref) - sweep.s)) > 1e-6:
+        raise ValueError("the log's reference is not the zeroing sweep's (by more than 1 µm): not a log of this sweep")
+    state, faults = get("state"), get("faults")
+    if faults is not None and np.any(np.asarray(faults) != 0):
+        k = int(np.flatnonzero(np.asarray(faults))[0])
+        raise ValueError(
+            f"the sweep faulted at t = {t[k] - t[0]:.3f} s ({', '.join(fault_names(int(faults[k])))}): zero from a "
+            "clean run"
+        )
+    if state is not None and np.any(np.asarray(state) != STATES.index("ENGAGED")):
+        k = int(np.flatnonzero(np.asarray(state) != STATES.index("ENGAGED"))[0])
+        raise ValueError(
+            f"the sweep left ENGAGED at t = {t[k] - t[0]:.3f} s ({STATES[int(state[k])]}): zero from a clean run"
+        )
     if not (np.all(np.isfinite(r)) and np.all(np.isfinite(p))):
         raise ValueError("the log holds non-finite length or pressure readings: zeroing needs a clean run")
     win = max(round(0.02 / dt), 1)  # 20 ms: the measured force, averaged over the pressure noise
@@ -214,13 +235,17 @@ def estimate_zero(log, cfg: Config, sweep: Sweep, *, contact_force_n: float = 30
         contact = a + int(off[0])  # the first 20 ms window that has risen
         pre = slice(contact - round(0.3 / dt), contact - round(0.05 / dt))
         f_creep = float(np.median(force[pre]))
-        k = float(cfg.hydraulics.cylinder[i].end_stop_stiffness_npm)
         # in contact: from 50 ms after it to the end of the dwell (the reference starts back after it)
         span = slice(contact + round(0.05 / dt), leg["dwell_to"])
-        est = r[span, i] - stop - (force[span] - f_creep) / k
-        if est.size < 10:
-            raise ValueError(f"actuator {(1, 4)[i]}, {end} end stop: contact too late in the creep to read")
-        z = float(np.median(est))
+        d_force = force[span] - f_creep
+        if d_force.size < 100 or np.ptp(d_force) < 10 * contact_force_n:
+            raise ValueError(
+                f"actuator {(1, 4)[i]}, {end} end stop: too little contact to read (the force rose by "
+                f"{np.ptp(d_force) if d_force.size else 0.0:.0f} N over {d_force.size} samples)"
+            )
+        slope, intercept = np.polyfit(d_force, r[span, i], 1)  # reading = stop + zero + ΔF / k
+        z = float(intercept - stop)
+        est = r[span, i] - intercept - slope * d_force  # the line's residuals
         per_axis[i][end] = z
         stops.append(
             {
@@ -231,6 +256,8 @@ def estimate_zero(log, cfg: Config, sweep: Sweep, *, contact_force_n: float = 30
                 "reading_m": float(np.median(r[span, i])),
                 "contact_force_n": float(np.median(force[span]) - f_creep),
                 "zero_error_m": z,
+                "stop_stiffness_npm": float(1.0 / slope) if slope > 0 else math.inf,
+                "described_stiffness_npm": float(cfg.hydraulics.cylinder[i].end_stop_stiffness_npm),
                 "spread_m": float(np.std(est)),
                 "samples": int(est.size),
             }

@@ -66,6 +66,8 @@ struct Scenario {
   double sensor_jump_m = 0.05;
   int overrun_at = -1;                     // one step reports twice its budget
   int sensor_nan_at = -1;                  // actuator 1's length reading is NaN from this sample on
+  int valve_nan_at = -1;                   // the command reaching actuator 1's valve is NaN from this sample on
+                                           // (a corrupted output stage): the plant's step fails there
 };
 
 /// What a run ends with, and its figures reduced in the loop (what a Monte-Carlo sweep keeps without a log).
@@ -140,6 +142,10 @@ class Simulator {
 /// Runs n samples at the controller rate starting at rest at s_ref[0] (consistent pressures), the reference
 /// given as (n, 2) arrays of s, ṡ, s̈. Returns the first non-ok status (and the sample it happened at in
 /// *failed_at) or kOk. Real-time-shaped: no allocation inside the loop.
+/// Every row of every channel given is written. A controller failure is held by the supervisor and the run goes
+/// on. A plant failure at sample k ends the run: rows k … n−1 of the numeric channels are NaN, and their state and
+/// faults rows repeat the supervisor's state and latched word at k. Roll and pitch are NaN where the forward
+/// kinematics of the true lengths fails.
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
                 const SimulationLog& log, int* failed_at, const Scenario& scenario = Scenario{},
                 SimulationSummary* summary = nullptr) noexcept;
