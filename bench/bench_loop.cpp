@@ -95,7 +95,7 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
     rdd[2 * k + 1] = -0.015 * w * w * std::sin(w * t);
   }
   SimulationLog log;
-  log.s = s.data();
+  log.s_m = s.data();
   for (auto _ : state) benchmark::DoNotOptimize(simulate(sim, n, r.data(), rd.data(), rdd.data(), log, nullptr));
   state.counters["real_time_factor"] =
       benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Shared setup of the two Quick-start commands: Debian packages (only those missing, and only as root), a
-# virtual environment in .venv, the build requirements read from pyproject.toml, and the loadersim package.
+# virtual environment in .venv, the build requirements read from pyproject.toml, and the loadersim package with
+# the loadersim-controller binary (in .venv/bin).
 # Idempotent: a second run only rebuilds what changed (the CMake build tree is kept in build/).
 #
 #   LOADERSIM_DEBS="extra Debian packages" LOADERSIM_EXTRAS="[test]" source scripts/bootstrap.sh
@@ -15,6 +16,9 @@ log() { printf '[loadersim] %s\n' "$*" >&2; }
 pip_q() { "$PY" -m pip -q --disable-pip-version-check "$@" 2>&1 | { grep -v "is ignored: it is neither a file nor a directory" || true; }; }
 
 read -r -a debs <<<"${LOADERSIM_DEBS:-}"
+# The loadersim-controller binary reads TOML with toml++ (Debian: libtomlplusplus-dev); the package install below
+# builds it and puts it into the venv's bin/ (without toml++ it is skipped and the rest still builds).
+debs+=(libtomlplusplus-dev)
 # A venv needs ensurepip (Debian: python3-venv); the C++ extension needs Python.h (Debian: python3-dev).
 if ! "$PYTHON" -c 'import ensurepip' >/dev/null 2>&1; then debs+=(python3-venv); fi
 if ! "$PYTHON" -c 'import os,sysconfig,sys; sys.exit(not os.path.exists(os.path.join(sysconfig.get_paths()["include"],"Python.h")))'; then
@@ -22,6 +26,7 @@ if ! "$PYTHON" -c 'import os,sysconfig,sys; sys.exit(not os.path.exists(os.path.
 fi
 missing=()
 for p in "${debs[@]}"; do
+  [[ " ${missing[*]} " == *" $p "* ]] && continue  # listed twice (the caller's LOADERSIM_DEBS and the above)
   dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q 'install ok installed' || missing+=("$p")
 done
 if ((${#missing[@]})); then

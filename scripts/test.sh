@@ -19,5 +19,8 @@ log "Python lint (ruff)"
 cd "$ROOT"
 "$VENV/bin/ruff" check python tests/python
 
+log "size limits (functions ≤ 120 lines, files ≤ 800, in cpp/ and python/)"
+"$PY" scripts/check_limits.py
+
 log "Python tests (pytest)"
-"$PY" -m pytest -q tests/python
+LOADERSIM_REQUIRE_BUILT=1 "$PY" -m pytest -q tests/python   # a program the build should have made fails, not skips

@@ -1,6 +1,12 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
 
+# The Taylor-arithmetic test oracle (cpp/oracle.hpp): it runs the library's own position chain, a private header
+# of cpp/kinematics, on Jets, so it alone sees cpp/kinematics/src.
+add_library(loadersim_kinematics_oracle STATIC cpp/oracle.cpp)
+target_include_directories(loadersim_kinematics_oracle PRIVATE ${PROJECT_SOURCE_DIR}/cpp/kinematics/src)
+target_link_libraries(loadersim_kinematics_oracle PUBLIC loadersim::kinematics PRIVATE loadersim_warnings)
+
 add_executable(loadersim_tests
   cpp/test_kinematics.cpp
   cpp/test_dynamics.cpp
@@ -18,7 +24,7 @@ add_executable(loadersim_tests
   cpp/test_dynamics_map.cpp
   cpp/test_random.cpp
 )
-target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim::plant loadersim::controller loadersim::sim GTest::gtest GTest::gtest_main loadersim_warnings)
+target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim_kinematics_oracle loadersim::plant loadersim::controller loadersim::sim GTest::gtest GTest::gtest_main loadersim_warnings)
 gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)
 
 # The exported package works for another CMake project: install into the build tree, then configure and

@@ -8,6 +8,10 @@ endif()
 add_executable(loadersim-controller main.cpp config_file.cpp)
 target_link_libraries(loadersim-controller PRIVATE loadersim::sim tomlplusplus::tomlplusplus loadersim_warnings)
 target_compile_definitions(loadersim-controller PRIVATE LOADERSIM_VERSION="${PROJECT_VERSION}")
-if(NOT SKBUILD)
+if(SKBUILD)
+  # pip install: the wheel's scripts directory, which pip installs into the environment's bin/ (Scripts\ on
+  # Windows), so that the binary is on the venv's PATH beside the `loadersim` command.
+  install(TARGETS loadersim-controller RUNTIME DESTINATION ${SKBUILD_SCRIPTS_DIR})
+else()
   install(TARGETS loadersim-controller RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 endif()

@@ -5,14 +5,19 @@
 // The reference CSV has a header "t,s1,s4" (s, m) or "t,roll,pitch" (s, rad) and one row per sample, time
 // strictly increasing; it is checked whole before anything runs, and resampled (linearly) to the controller
 // rate. The log CSV starts with comment lines (version, config file and its FNV-1a hash, units) and has one
-// row per controller sample. A short summary goes to stdout. Exit codes: 0 run completed, 1 the simulation
-// stopped on a status, 2 bad command line or input (one line on stderr naming file, line and column).
+// row per controller sample. A short summary goes to stdout. Every write is checked. Exit codes (ExitCode below,
+// README.md): 0 ok, 1 the run ended in a fault, 2 bad input, 3 I/O error or log loss; every error is one line on
+// stderr naming the file (and, for bad input, its line and column).
+#include <algorithm>
+#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <iostream>
+#include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
@@ -27,59 +32,97 @@ namespace {
 
 using namespace loadersim;
 
-// The parsed configuration as JSON, keys as in the TOML file (and as Python's Config.to_dict()).
-void print_config(const cli::FileConfig& c) {
-  std::ostringstream o;
-  o.precision(17);
-  auto vec = [&](const double* v, int n) {
-    o << "[";
-    for (int i = 0; i < n; ++i) o << (i ? ", " : "") << v[i];
-    o << "]";
-  };
-  auto key = [&](const char* k) { o << "\"" << k << "\": "; };
-  const MechanismParams& m = c.mechanism;
-  o << "{\"mechanism\": {";
-  key("gravity_mps2");
+/// The exit codes, one table for every command (README.md, the loadersim-controller section). When the run
+/// faulted and its log or summary could not be written either, the I/O error wins: nothing is reported.
+enum ExitCode : int {
+  kExitOk = 0,        // the run ended ENGAGED with no fault latched; or --print-config, --version, --help
+  kExitFault = 1,     // the run ended in a fault: a non-ok status, a latched fault, or a final state not ENGAGED
+  kExitBadInput = 2,  // command line, configuration, gain file or reference refused; nothing ran
+  kExitIo = 3,        // a file could not be read or written, or stdout failed: the log or the summary is lost
+};
+
+constexpr double kDegPerRad = 57.29577951308232;  // 180/π
+
+int fail(const std::string& message, int code) {
+  std::cerr << message << "\n";
+  return code;
+}
+
+/// " (reason)" from errno, or nothing when the library did not set it.
+std::string reason(int err) { return err != 0 ? std::string(" (") + std::strerror(err) + ")" : std::string(); }
+
+/// Flushes stdout (the summary, --print-config, --version, --help): true if everything written to it arrived.
+bool stdout_ok(std::string& err) {
+  errno = 0;
+  std::cout.flush();
+  if (std::fflush(stdout) == 0 && !std::ferror(stdout) && std::cout) return true;
+  err = "loadersim-controller: cannot write to stdout" + reason(errno);
+  return false;
+}
+
+int finish_stdout() {
+  std::string err;
+  return stdout_ok(err) ? kExitOk : fail(err, kExitIo);
+}
+
+// ---- --print-config: the parsed configuration as JSON, keys as in the TOML file (and as Python's
+// Config.to_dict()), 17 digits so that doubles round-trip.
+
+void key(std::ostream& o, const char* k) { o << "\"" << k << "\": "; }
+
+void vec(std::ostream& o, const double* v, int n) {
+  o << "[";
+  for (int i = 0; i < n; ++i) o << (i ? ", " : "") << v[i];
+  o << "]";
+}
+
+void json_mechanism(std::ostream& o, const MechanismParams& m) {
+  o << "{";
+  key(o, "gravity_mps2");
   o << m.gravity_mps2 << ", \"points\": {";
   const char* names[] = {"A1", "B1", "A2", "A3", "B2", "B3", "C4", "A4"};
   const Eigen::Vector3d* pts[] = {&m.A1, &m.B1, &m.A2, &m.A3, &m.B2, &m.B3, &m.C4, &m.A4};
   for (int i = 0; i < 8; ++i) {
     o << (i ? ", " : "");
-    key(names[i]);
-    vec(pts[i]->data(), 3);
+    key(o, names[i]);
+    vec(o, pts[i]->data(), 3);
   }
   o << "}, \"platform\": {";
-  key("mass_kg");
+  key(o, "mass_kg");
   o << m.platform_mass_kg << ", ";
-  key("com_m");
-  vec(m.platform_com_m.data(), 3);
+  key(o, "com_m");
+  vec(o, m.platform_com_m.data(), 3);
   o << ", ";
-  key("inertia_kgm2");
+  key(o, "inertia_kgm2");
   o << "[";
   for (int r = 0; r < 3; ++r) {
     const Eigen::Vector3d row = m.platform_inertia_kgm2.row(r).transpose();
     o << (r ? ", " : "");
-    vec(row.data(), 3);
+    vec(o, row.data(), 3);
   }
   o << "]}, \"workspace\": {";
-  key("roll_max_deg");
-  o << m.workspace_roll_max_rad * 57.29577951308232 << ", ";
-  key("pitch_max_deg");
-  o << m.workspace_pitch_max_rad * 57.29577951308232 << "}, \"actuators\": {";
+  key(o, "roll_max_deg");
+  o << m.workspace_roll_max_rad * kDegPerRad << ", ";
+  key(o, "pitch_max_deg");
+  o << m.workspace_pitch_max_rad * kDegPerRad << "}, \"actuators\": {";
   const double s1[2] = {m.end_stop_min_m(0), m.end_stop_max_m(0)}, s4[2] = {m.end_stop_min_m(1), m.end_stop_max_m(1)};
-  key("s1_end_stops_m");
-  vec(s1, 2);
+  key(o, "s1_end_stops_m");
+  vec(o, s1, 2);
   o << ", ";
-  key("s4_end_stops_m");
-  vec(s4, 2);
-  o << "}}, \"hydraulics\": {\"supply\": {";
-  const SupplyParams& sp = c.hydraulics.supply;
-  o << "\"supply_pressure_pa\": " << sp.supply_pressure_pa << ", \"tank_pressure_pa\": " << sp.tank_pressure_pa
-    << ", \"relief_pressure_pa\": " << sp.relief_pressure_pa << ", \"relief_gain_m3ps_pa\": " << sp.relief_gain_m3ps_pa
-    << ", \"vapour_pressure_pa\": " << sp.vapour_pressure_pa << ", \"bulk_modulus_pa\": " << sp.bulk_modulus_pa << "}";
+  key(o, "s4_end_stops_m");
+  vec(o, s4, 2);
+  o << "}}";
+}
+
+void json_hydraulics(std::ostream& o, const HydraulicParams& h) {
+  const SupplyParams& sp = h.supply;
+  o << "{\"supply\": {\"supply_pressure_pa\": " << sp.supply_pressure_pa << ", \"tank_pressure_pa\": "
+    << sp.tank_pressure_pa << ", \"relief_pressure_pa\": " << sp.relief_pressure_pa << ", \"relief_gain_m3ps_pa\": "
+    << sp.relief_gain_m3ps_pa << ", \"vapour_pressure_pa\": " << sp.vapour_pressure_pa << ", \"bulk_modulus_pa\": "
+    << sp.bulk_modulus_pa << "}";
   for (int i = 0; i < 2; ++i) {
-    const ValveParams& v = c.hydraulics.valve[static_cast<std::size_t>(i)];
-    const CylinderParams& y = c.hydraulics.cylinder[static_cast<std::size_t>(i)];
+    const ValveParams& v = h.valve[static_cast<std::size_t>(i)];
+    const CylinderParams& y = h.cylinder[static_cast<std::size_t>(i)];
     o << ", \"actuator" << (i == 0 ? 1 : 4) << "\": {\"valve\": {\"rated_flow_m3ps\": " << v.rated_flow_m3ps
       << ", \"rated_drop_pa\": " << v.rated_drop_pa << ", \"bandwidth_hz\": " << v.bandwidth_hz << ", \"damping\": "
       << v.damping << ", \"lap\": " << v.lap << ", \"null_leakage_m3ps_pa\": " << v.null_leakage_m3ps_pa
@@ -93,8 +136,11 @@ void print_config(const cli::FileConfig& c) {
       << ", \"cushion_length_m\": " << y.cushion_length_m << ", \"cushion_damping_nspm\": " << y.cushion_damping_nspm
       << "}}";
   }
-  const ControllerParams& k = c.controller;
-  o << "}, \"controller\": {\"rate_hz\": " << k.rate_hz << ", \"feedforward\": " << (k.feedforward ? "true" : "false")
+  o << "}";
+}
+
+void json_controller(std::ostream& o, const ControllerParams& k) {
+  o << "{\"rate_hz\": " << k.rate_hz << ", \"feedforward\": " << (k.feedforward ? "true" : "false")
     << ", \"flow_feedforward\": " << (k.flow_feedforward ? "true" : "false") << ", \"id_feedforward\": "
     << (k.id_feedforward ? "true" : "false") << ", \"force_limit_fraction\": " << k.force_limit_fraction
     << ", \"min_valve_drop_pa\": " << k.min_valve_drop_pa;
@@ -105,27 +151,46 @@ void print_config(const cli::FileConfig& c) {
       << ", \"force_gain_per_n\": " << a.force_gain_per_n << ", \"flow_ff_gain\": " << a.flow_ff_gain
       << ", \"id_ff_gain\": " << a.id_ff_gain << "}";
   }
+  o << "}";
+}
+
+// [truth], [supervisor] (its commissioning keys), [sensors] (the zero) and [simulation].
+void json_rest(std::ostream& o, const cli::FileConfig& c) {
   const PlantTruth& tr = c.truth;
-  o << "}, \"truth\": {\"payload\": " << tr.payload << ", \"bulk_modulus\": " << tr.bulk_modulus
-    << ", \"valve_gain\": " << tr.valve_gain << ", \"friction\": " << tr.friction << ", \"supply_pressure\": "
-    << tr.supply_pressure << ", \"valve_bandwidth\": " << tr.valve_bandwidth << ", ";
-  key("displacement_offset_m");
-  vec(tr.displacement_offset_m.data(), 2);
+  o << "{\"payload\": " << tr.payload << ", \"bulk_modulus\": " << tr.bulk_modulus << ", \"valve_gain\": "
+    << tr.valve_gain << ", \"friction\": " << tr.friction << ", \"supply_pressure\": " << tr.supply_pressure
+    << ", \"valve_bandwidth\": " << tr.valve_bandwidth << ", ";
+  key(o, "displacement_offset_m");
+  vec(o, tr.displacement_offset_m.data(), 2);
   const SupervisorParams& sv = c.supervisor;
   o << "}, \"supervisor\": {\"end_stop_overtravel_m\": " << sv.end_stop_overtravel_m << ", ";
-  key("soft_min_m");
-  vec(sv.soft_min_m.data(), 2);
+  key(o, "soft_min_m");
+  vec(o, sv.soft_min_m.data(), 2);
   o << ", ";
-  key("soft_max_m");
-  vec(sv.soft_max_m.data(), 2);
+  key(o, "soft_max_m");
+  vec(o, sv.soft_max_m.data(), 2);
   o << "}, \"sensors\": {";
-  key("displacement_offset_m");
-  vec(c.sensors.displacement_offset_m.data(), 2);
+  key(o, "displacement_offset_m");
+  vec(o, c.sensors.displacement_offset_m.data(), 2);
   const SimulationParams& sim = c.simulation;
+  const bool every_stage = sim.mechanism_update == MechanismUpdate::kEveryStage;
   o << "}, \"simulation\": {\"plant_substeps\": " << sim.plant_substeps << ", \"seed\": " << sim.seed
-    << ", \"mechanism_update\": \"" << (sim.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step")
-    << "\", \"integrator\": \"" << (sim.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool")
-    << "\"}}";
+    << ", \"mechanism_update\": \"" << (every_stage ? "every_stage" : "every_step") << "\", \"integrator\": \""
+    << (sim.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool") << "\"}";
+}
+
+void print_config(const cli::FileConfig& c) {
+  std::ostringstream o;
+  o.precision(17);
+  o << "{\"mechanism\": ";
+  json_mechanism(o, c.mechanism);
+  o << ", \"hydraulics\": ";
+  json_hydraulics(o, c.hydraulics);
+  o << ", \"controller\": ";
+  json_controller(o, c.controller);
+  o << ", \"truth\": ";
+  json_rest(o, c);
+  o << "}";
   std::cout << o.str() << "\n";
 }
 
@@ -136,7 +201,8 @@ int usage(std::ostream& os, int code) {
         "  --reference CSV   header t,s1,s4 (s, m) or t,roll,pitch (s, rad); time strictly increasing\n"
         "  --out CSV         log, one row per controller sample\n"
         "  --print-config    print the parsed configuration as JSON and exit (needs --config)\n"
-        "  --version         print the version\n";
+        "  --version         print the version\n"
+        "exit codes: 0 ok, 1 the run ended in a fault, 2 bad input, 3 I/O error or log loss\n";
   return code;
 }
 
@@ -146,149 +212,170 @@ std::string trim(const std::string& s) {
   return b == std::string::npos ? "" : s.substr(b, e - b + 1);
 }
 
+/// The comma-separated fields of a trimmed, non-empty line, each trimmed; a trailing comma gives an empty last
+/// field (getline drops it).
+std::vector<std::string> split_fields(const std::string& l) {
+  std::vector<std::string> fields;
+  std::stringstream ss(l);
+  std::string f;
+  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
+  if (l.back() == ',') fields.push_back("");
+  return fields;
+}
+
 std::uint64_t fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
   return h;
 }
 
+/// The whole file into `bytes`; false if it cannot be opened or a read fails.
+bool read_bytes(const std::string& path, std::string& bytes) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return false;
+  std::ostringstream b;
+  b << in.rdbuf();
+  if (in.bad()) return false;
+  bytes = b.str();
+  return true;
+}
+
+// ---- The reference: read and checked whole, then resampled to the controller rate.
+
 struct Reference {
   bool lengths = true;                 // t,s1,s4 (else t,roll,pitch)
   std::vector<double> t, a, b;         // columns 1..3
 };
 
-// Reads and checks the whole reference file; on error returns false with one line in `err`.
+/// "file:line:column: ", where a message about a field starts.
+struct Where {
+  const std::string& path;
+  int line = 0;
+  std::string operator()(int col) const { return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": "; }
+};
+
+/// Checks that one sample is within reach: lengths within `overtravel_m` of the end stops when that is > 0 (the
+/// lengths header only), else the pose (roll, pitch, rad) inside the workspace box. On error sets `err`.
+bool check_reach(const Mechanism& mech, double overtravel_m, const Reference& ref, const double v[3], double roll,
+                 double pitch, const Where& where, const char* const names[3], std::string& err) {
+  const MechanismParams& mp = mech.params();
+  const double tol = 1e-9;
+  std::ostringstream o;
+  if (ref.lengths && overtravel_m > 0) {
+    for (int i = 0; i < 2; ++i) {
+      const double lo = mp.end_stop_min_m(i), hi = mp.end_stop_max_m(i);
+      if (v[i + 1] < lo - overtravel_m - tol || v[i + 1] > hi + overtravel_m + tol) {
+        o << where(i + 2) << names[i + 1] << " = " << v[i + 1] << " m lies more than end_stop_overtravel_m ("
+          << overtravel_m << " m) past the end stops [" << lo << ", " << hi << "] m";
+        return err = o.str(), false;
+      }
+    }
+    return true;
+  }
+  const double rmax = mp.workspace_roll_max_rad, pmax = mp.workspace_pitch_max_rad;
+  if (std::abs(roll) <= rmax + tol && std::abs(pitch) <= pmax + tol) return true;
+  o << where(2) << "outside the workspace: roll " << roll * kDegPerRad << " deg, pitch " << pitch * kDegPerRad
+    << " deg (limits ±" << rmax * kDegPerRad << " × ±" << pmax * kDegPerRad << " deg)";
+  return err = o.str(), false;
+}
+
+// Reads and checks the whole reference file. Returns kExitOk, or with one line in `err` kExitBadInput (a file
+// that cannot be opened or is malformed) or kExitIo (a read that failed).
 // `overtravel_m` > 0 (the supervisor's end_stop_overtravel_m: commissioning, a zeroing sweep): lengths may reach
 // that far past the end stops instead of staying inside the workspace box.
-bool read_reference(const std::string& path, const Mechanism& mech, double overtravel_m, Reference& ref,
-                    std::string& err) {
+int read_reference(const std::string& path, const Mechanism& mech, double overtravel_m, Reference& ref,
+                   std::string& err) {
   std::ifstream in(path);
-  if (!in) return err = path + ": cannot read", false;
+  if (!in) return err = path + ": cannot read", kExitBadInput;
+  errno = 0;
   std::string line;
-  int lineno = 0;
-  auto where = [&](int col) { return path + ":" + std::to_string(lineno) + ":" + std::to_string(col) + ": "; };
-  while (std::getline(in, line)) {
-    ++lineno;
+  Where where{path};
+  while (std::getline(in, line)) {  // the header
+    ++where.line;
     const std::string l = trim(line);
     if (l.empty() || l[0] == '#') continue;
-    // header
-    std::vector<std::string> names;
-    std::stringstream ss(l);
-    std::string f;
-    while (std::getline(ss, f, ',')) names.push_back(trim(f));
-    if (l.back() == ',') names.push_back("");
+    const std::vector<std::string> names = split_fields(l);
     if (names == std::vector<std::string>{"t", "s1", "s4"}) ref.lengths = true;
     else if (names == std::vector<std::string>{"t", "roll", "pitch"}) ref.lengths = false;
-    else return err = where(1) + "header must be 't,s1,s4' (s, m) or 't,roll,pitch' (s, rad), got '" + l + "'", false;
+    else
+      return err = where(1) + "header must be 't,s1,s4' (s, m) or 't,roll,pitch' (s, rad), got '" + l + "'",
+             kExitBadInput;
     break;
   }
-  if (lineno == 0 || in.eof()) return err = path + ":" + std::to_string(std::max(lineno, 1)) + ":1: no header line (expected 't,s1,s4' or 't,roll,pitch')", false;
-  const char* names[3] = {"t", ref.lengths ? "s1" : "roll", ref.lengths ? "s4" : "pitch"};
-  const double rmax = mech.params().workspace_roll_max_rad, pmax = mech.params().workspace_pitch_max_rad;
+  if (in.bad()) return err = path + ": cannot read" + reason(errno), kExitIo;
+  if (where.line == 0 || in.eof())
+    return err = path + ":" + std::to_string(std::max(where.line, 1)) +
+                 ":1: no header line (expected 't,s1,s4' or 't,roll,pitch')", kExitBadInput;
+  const char* const names[3] = {"t", ref.lengths ? "s1" : "roll", ref.lengths ? "s4" : "pitch"};
   MechanismData d;
   while (std::getline(in, line)) {
-    ++lineno;
+    ++where.line;
     const std::string l = trim(line);
     if (l.empty() || l[0] == '#') continue;
-    std::vector<std::string> fields;
-    std::stringstream ss(l);
-    std::string f;
-    while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-    if (l.back() == ',') fields.push_back("");  // getline drops an empty last field
+    const std::vector<std::string> fields = split_fields(l);
     if (fields.size() != 3)
       return err = where(1) + "expected 3 columns (" + names[0] + "," + names[1] + "," + names[2] + "), got " +
-                   std::to_string(fields.size()), false;
+                   std::to_string(fields.size()), kExitBadInput;
     double v[3];
     for (int c = 0; c < 3; ++c) {
       char* end = nullptr;
       v[c] = std::strtod(fields[c].c_str(), &end);
       if (fields[c].empty() || end == nullptr || *end != '\0')
-        return err = where(c + 1) + "column '" + names[c] + "' is not a number: '" + fields[c] + "'", false;
-      if (!std::isfinite(v[c])) return err = where(c + 1) + "column '" + names[c] + "' is not finite", false;
+        return err = where(c + 1) + "column '" + names[c] + "' is not a number: '" + fields[c] + "'", kExitBadInput;
+      if (!std::isfinite(v[c])) return err = where(c + 1) + "column '" + names[c] + "' is not finite", kExitBadInput;
     }
-    if (!ref.t.empty() && !(v[0] > ref.t.back()))
-      return err = where(1) + "time must increase strictly (" + fields[0] + " after " + std::to_string(ref.t.back()) + ")", false;
-    // inside the workspace (the roll/pitch box)
+    if (!ref.t.empty() && !(v[0] > ref.t.back())) {
+      err = where(1) + "time must increase strictly (" + fields[0] + " after " + std::to_string(ref.t.back()) + ")";
+      return kExitBadInput;
+    }
     double roll = v[1], pitch = v[2];
     if (ref.lengths) {
       if (forward(mech, d, Vector2(v[1], v[2])) != Status::kOk)
-        return err = where(2) + "lengths (" + fields[1] + ", " + fields[2] + ") cannot be assembled", false;
+        return err = where(2) + "lengths (" + fields[1] + ", " + fields[2] + ") cannot be assembled", kExitBadInput;
       roll = d.roll_rad, pitch = d.pitch_rad;
     }
-    const double tol = 1e-9;
-    if (ref.lengths && overtravel_m > 0) {
-      const MechanismParams& mp = mech.params();
-      for (int i = 0; i < 2; ++i)
-        if (v[i + 1] < mp.end_stop_min_m(i) - overtravel_m - tol || v[i + 1] > mp.end_stop_max_m(i) + overtravel_m + tol) {
-          std::ostringstream o;
-          o << where(i + 2) << names[i + 1] << " = " << v[i + 1] << " m lies more than end_stop_overtravel_m ("
-            << overtravel_m << " m) past the end stops [" << mp.end_stop_min_m(i) << ", " << mp.end_stop_max_m(i) << "] m";
-          return err = o.str(), false;
-        }
-    } else if (std::abs(roll) > rmax + tol || std::abs(pitch) > pmax + tol) {
-      std::ostringstream o;
-      o << where(2) << "outside the workspace: roll " << roll * 57.29577951308232 << " deg, pitch "
-        << pitch * 57.29577951308232 << " deg (limits ±" << rmax * 57.29577951308232 << " × ±"
-        << pmax * 57.29577951308232 << " deg)";
-      return err = o.str(), false;
-    }
+    if (!check_reach(mech, overtravel_m, ref, v, roll, pitch, where, names, err)) return kExitBadInput;
     ref.t.push_back(v[0]);
     ref.a.push_back(ref.lengths ? v[1] : roll);
     ref.b.push_back(ref.lengths ? v[2] : pitch);
   }
-  if (ref.t.size() < 2) return err = path + ":" + std::to_string(lineno) + ":1: needs at least 2 samples", false;
-  return true;
+  if (in.bad()) return err = path + ": cannot read" + reason(errno), kExitIo;
+  if (ref.t.size() < 2)
+    return err = path + ":" + std::to_string(where.line) + ":1: needs at least 2 samples", kExitBadInput;
+  return kExitOk;
 }
 
-}  // namespace
+/// The reference at the controller rate: lengths (n, 2), m, and their derivatives by central differences.
+struct Trajectory {
+  int n = 0;
+  double t0_s = 0.0, dt_s = 0.0;
+  std::vector<double> s, s_dot, s_ddot;
+};
 
-int main(int argc, char** argv) {
-  std::string config, gains, reference, out;
-  bool print = false;
-  for (int i = 1; i < argc; ++i) {
-    const std::string a = argv[i];
-    auto value = [&](std::string& dst) {
-      if (i + 1 >= argc) return false;
-      dst = argv[++i];
-      return true;
-    };
-    if (a == "--help" || a == "-h") return usage(std::cout, 0);
-    if (a == "--version") return std::cout << "loadersim-controller " << LOADERSIM_VERSION << "\n", 0;
-    if (a == "--config" && value(config)) continue;
-    if (a == "--gains" && value(gains)) continue;
-    if (a == "--reference" && value(reference)) continue;
-    if (a == "--out" && value(out)) continue;
-    if (a == "--print-config") {
-      print = true;
-      continue;
+/// Central differences of an (n, 2) array, one-sided at the ends.
+std::vector<double> derivative(const std::vector<double>& x, int n, double dt) {
+  std::vector<double> dx(x.size());
+  for (int k = 0; k < n; ++k)
+    for (int i = 0; i < 2; ++i) {
+      const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
+      dx[2 * k + i] = (x[2 * kp + i] - x[2 * km + i]) / ((kp - km) * dt);
     }
-    std::cerr << "loadersim-controller: unknown or incomplete argument '" << a << "'\n";
-    return usage(std::cerr, 2);
-  }
-  if (config.empty() || (!print && (reference.empty() || out.empty()))) return usage(std::cerr, 2);
+  return dx;
+}
 
-  cli::FileConfig cfg;
-  std::string err;
-  if (!cli::read_config(config, cfg, err)) return std::cerr << err << "\n", 2;
-  if (!gains.empty() && !cli::read_gains(gains, cfg, err)) return std::cerr << err << "\n", 2;
-  if (print) return print_config(cfg), 0;
-  Simulator sim;
-  if (!cli::build_simulator(cfg, sim, err)) return std::cerr << err << "\n", 2;
-  const Mechanism& mech = sim.controller().model().mechanism();
-  Reference ref;
-  if (!read_reference(reference, mech, cfg.supervisor.end_stop_overtravel_m, ref, err)) return std::cerr << err << "\n", 2;
-
-  // resample to the controller rate, lengths, derivatives by central differences
-  const double dt = sim.controller().dt_s();
+bool resample(const Reference& ref, const Mechanism& mech, double dt, const std::string& path, Trajectory& tr,
+              std::string& err) {
   const double span = ref.t.back() - ref.t.front();
   const double max_span = 1800.0;  // 30 min at the controller rate: 3.6 M samples, about 0.7 GB of log
+  std::ostringstream o;
   if (span < 2.0 * dt || span > max_span) {
-    std::cerr << reference << ": the time column spans " << span << " s; it must cover at least two controller periods ("
-              << 2.0 * dt << " s) and at most " << max_span << " s\n";
-    return 2;
+    o << path << ": the time column spans " << span << " s; it must cover at least two controller periods ("
+      << 2.0 * dt << " s) and at most " << max_span << " s";
+    return err = o.str(), false;
   }
   const int n = static_cast<int>(std::floor(span / dt + 1e-9)) + 1;
-  std::vector<double> s(2 * n), sd(2 * n), sdd(2 * n);
+  tr.n = n, tr.t0_s = ref.t.front(), tr.dt_s = dt;
+  tr.s.assign(2 * static_cast<std::size_t>(n), 0.0);
   std::size_t j = 0;
   MechanismData d;
   for (int k = 0; k < n; ++k) {
@@ -297,66 +384,113 @@ int main(int argc, char** argv) {
     const double w = std::clamp((t - ref.t[j]) / (ref.t[j + 1] - ref.t[j]), 0.0, 1.0);
     const double a = ref.a[j] + w * (ref.a[j + 1] - ref.a[j]), b = ref.b[j] + w * (ref.b[j + 1] - ref.b[j]);
     if (ref.lengths) {
-      s[2 * k] = a, s[2 * k + 1] = b;
+      tr.s[2 * k] = a, tr.s[2 * k + 1] = b;
     } else {
-      if (inverse(mech, d, a, b) != Status::kOk) return std::cerr << reference << ": pose not reachable at t = " << t << "\n", 2;
-      s[2 * k] = d.s.x(), s[2 * k + 1] = d.s.y();
+      if (inverse(mech, d, a, b) != Status::kOk) {
+        o << path << ": pose not reachable at t = " << t;
+        return err = o.str(), false;
+      }
+      tr.s[2 * k] = d.s.x(), tr.s[2 * k + 1] = d.s.y();
     }
   }
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < 2; ++i) {
-      const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
-      sd[2 * k + i] = (s[2 * kp + i] - s[2 * km + i]) / ((kp - km) * dt);
-    }
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < 2; ++i) {
-      const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
-      sdd[2 * k + i] = (sd[2 * kp + i] - sd[2 * km + i]) / ((kp - km) * dt);
-    }
+  tr.s_dot = derivative(tr.s, n, dt);
+  tr.s_ddot = derivative(tr.s_dot, n, dt);
+  return true;
+}
 
-  std::vector<double> ls(2 * n), lsm(2 * n), lf(2 * n), lfd(2 * n), lv(2 * n), lp(4 * n), lw(n), lr(n), lq(n), la(2 * n),
-      lpm(4 * n), lps(n);
-  std::vector<std::uint8_t> lst(n);
-  std::vector<std::uint32_t> lfa(n);
-  SimulationLog log;
-  log.s = ls.data(), log.s_measured = lsm.data(), log.force = lf.data(), log.force_demand = lfd.data();
-  log.valve = lv.data(), log.pressure = lp.data(), log.supply_power = lw.data(), log.roll = lr.data();
-  log.pitch = lq.data(), log.s_ref_applied = la.data(), log.state = lst.data(), log.faults = lfa.data();
-  log.pressure_measured = lpm.data(), log.supply_pressure_measured = lps.data();
-  int failed = -1;
+// ---- The run, its log and its summary.
+
+/// The buffers simulate() logs into, one row per controller sample.
+struct Channels {
+  explicit Channels(int n)
+      : s(2 * n), s_measured(2 * n), force(2 * n), force_demand(2 * n), valve(2 * n), pressure(4 * n),
+        supply_power(n), roll(n), pitch(n), s_applied(2 * n), pressure_measured(4 * n), supply_measured(n), state(n),
+        faults(n) {}
+  std::vector<double> s, s_measured, force, force_demand, valve, pressure, supply_power, roll, pitch, s_applied,
+      pressure_measured, supply_measured;
+  std::vector<std::uint8_t> state;
+  std::vector<std::uint32_t> faults;
+
+  SimulationLog log() {
+    SimulationLog l;
+    l.s_m = s.data(), l.s_measured_m = s_measured.data(), l.force_n = force.data(), l.force_demand_n = force_demand.data();
+    l.valve = valve.data(), l.pressure_pa = pressure.data(), l.supply_power_w = supply_power.data(), l.roll_rad = roll.data();
+    l.pitch_rad = pitch.data(), l.s_ref_applied_m = s_applied.data(), l.state = state.data(), l.faults = faults.data();
+    l.pressure_measured_pa = pressure_measured.data(), l.supply_pressure_measured_pa = supply_measured.data();
+    return l;
+  }
+};
+
+struct Run {
+  Status status = Status::kOk;
+  int failed = -1;  // sample of the first non-ok status, or −1
+  int rows = 0;     // rows logged and summarised: up to the failure, else all
   SimulationSummary summary;
-  const Status st = simulate(sim, n, s.data(), sd.data(), sdd.data(), log, &failed, Scenario{}, &summary);
+};
 
-  std::ifstream cf(config);
-  const std::string cfg_bytes((std::istreambuf_iterator<char>(cf)), std::istreambuf_iterator<char>());
-  std::ofstream o(out);
-  if (!o) return std::cerr << out << ": cannot write\n", 2;
+Run run_loop(const Simulator& sim, const Trajectory& tr, Channels& ch) {
+  Run r;
+  r.status = simulate(sim, tr.n, tr.s.data(), tr.s_dot.data(), tr.s_ddot.data(), ch.log(), &r.failed, Scenario{},
+                      &r.summary);
+  r.rows = r.failed >= 0 && r.status != Status::kOk ? r.failed : tr.n;
+  return r;
+}
+
+/// Opens the log before the run, so that an output that cannot be written costs no run.
+bool open_log(const std::string& out, std::ofstream& o, std::string& err) {
+  errno = 0;
+  o.open(out);
+  if (!o) return err = out + ": cannot write" + reason(errno), false;
+  return true;
+}
+
+/// Writes the log and closes it; false with `err` naming the file if any write failed (a full disk): the log is
+/// then incomplete.
+bool write_log(std::ofstream& o, const std::string& out, const std::string& config, std::uint64_t config_hash,
+               const std::string& reference, const Trajectory& tr, const Channels& c, int rows, std::string& err) {
   char hash[32];
-  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(fnv1a(cfg_bytes)));
+  std::snprintf(hash, sizeof hash, "%016llx", static_cast<unsigned long long>(config_hash));
+  errno = 0;
   o << "# loadersim-controller " << LOADERSIM_VERSION << "\n# config " << config << " fnv1a64 " << hash
-    << "\n# reference " << reference << ", " << n << " samples at " << 1.0 / dt << " Hz\n"
+    << "\n# reference " << reference << ", " << tr.n << " samples at " << 1.0 / tr.dt_s << " Hz\n"
     << "# units: s, m, N, 1 (valve), Pa, W, rad; state 0 OFF 1 ENGAGING 2 ENGAGED 3 PARKING 4 PARKED 5 HOLD\n"
     << "t_s,s1_ref_m,s4_ref_m,s1_applied_m,s4_applied_m,s1_m,s4_m,s1_measured_m,s4_measured_m,force1_n,force4_n,"
        "force_demand1_n,force_demand4_n,valve1,valve4,p1_cap_pa,p1_rod_pa,p4_cap_pa,p4_rod_pa,supply_power_w,"
        "roll_rad,pitch_rad,state,faults,p1_cap_measured_pa,p1_rod_measured_pa,p4_cap_measured_pa,"
        "p4_rod_measured_pa,supply_measured_pa\n";
   o.precision(9);
-  const int rows = failed >= 0 && st != Status::kOk ? failed : n;
+  const std::vector<double>& s = tr.s;
+  for (int k = 0; k < rows && o; ++k) {
+    const double t = tr.t0_s + k * tr.dt_s;
+    o << t << ',' << s[2 * k] << ',' << s[2 * k + 1] << ',' << c.s_applied[2 * k] << ',' << c.s_applied[2 * k + 1]
+      << ',' << c.s[2 * k] << ',' << c.s[2 * k + 1] << ',' << c.s_measured[2 * k] << ',' << c.s_measured[2 * k + 1]
+      << ',' << c.force[2 * k] << ',' << c.force[2 * k + 1] << ',' << c.force_demand[2 * k] << ','
+      << c.force_demand[2 * k + 1] << ',' << c.valve[2 * k] << ',' << c.valve[2 * k + 1] << ',' << c.pressure[4 * k]
+      << ',' << c.pressure[4 * k + 1] << ',' << c.pressure[4 * k + 2] << ',' << c.pressure[4 * k + 3] << ','
+      << c.supply_power[k] << ',' << c.roll[k] << ',' << c.pitch[k] << ',' << static_cast<int>(c.state[k]) << ','
+      << c.faults[k] << ',' << c.pressure_measured[4 * k] << ',' << c.pressure_measured[4 * k + 1] << ','
+      << c.pressure_measured[4 * k + 2] << ',' << c.pressure_measured[4 * k + 3] << ',' << c.supply_measured[k] << '\n';
+  }
+  if (o) o.flush();
+  const int write_errno = errno;
+  o.close();
+  if (!o.fail()) return true;
+  err = out + ": cannot write the log" + reason(write_errno != 0 ? write_errno : errno) + "; it is incomplete";
+  return false;
+}
+
+void print_summary(const Trajectory& tr, const Channels& c, const Run& run, const std::string& out) {
+  const int rows = run.rows;
+  const double dt = tr.dt_s;
   double e2[2] = {0, 0}, f_peak = 0, p_peak = 0;
   for (int k = 0; k < rows; ++k) {
-    const double t = ref.t.front() + k * dt;
-    o << t << ',' << s[2 * k] << ',' << s[2 * k + 1] << ',' << la[2 * k] << ',' << la[2 * k + 1] << ',' << ls[2 * k] << ','
-      << ls[2 * k + 1] << ',' << lsm[2 * k] << ',' << lsm[2 * k + 1] << ',' << lf[2 * k] << ',' << lf[2 * k + 1] << ','
-      << lfd[2 * k] << ',' << lfd[2 * k + 1] << ',' << lv[2 * k] << ',' << lv[2 * k + 1] << ',' << lp[4 * k] << ','
-      << lp[4 * k + 1] << ',' << lp[4 * k + 2] << ',' << lp[4 * k + 3] << ',' << lw[k] << ',' << lr[k] << ',' << lq[k]
-      << ',' << static_cast<int>(lst[k]) << ',' << lfa[k] << ',' << lpm[4 * k] << ',' << lpm[4 * k + 1] << ','
-      << lpm[4 * k + 2] << ',' << lpm[4 * k + 3] << ',' << lps[k] << '\n';
-    for (int i = 0; i < 2; ++i) e2[i] += (ls[2 * k + i] - s[2 * k + i]) * (ls[2 * k + i] - s[2 * k + i]);
-    f_peak = std::max({f_peak, std::abs(lf[2 * k]), std::abs(lf[2 * k + 1])});
-    p_peak = std::max(p_peak, lw[k]);
+    for (int i = 0; i < 2; ++i) e2[i] += (c.s[2 * k + i] - tr.s[2 * k + i]) * (c.s[2 * k + i] - tr.s[2 * k + i]);
+    f_peak = std::max({f_peak, std::abs(c.force[2 * k]), std::abs(c.force[2 * k + 1])});
+    p_peak = std::max(p_peak, c.supply_power[k]);
   }
-  const SupervisorReport& rep = summary.report;
-  std::printf("loadersim-controller %s: %d samples (%.3f s) at %.0f Hz\n", LOADERSIM_VERSION, rows, rows * dt, 1.0 / dt);
+  const SupervisorReport& rep = run.summary.report;
+  std::printf("loadersim-controller %s: %d samples (%.3f s) at %.0f Hz\n", LOADERSIM_VERSION, rows, rows * dt,
+              1.0 / dt);
   std::printf("  RMS tracking error   s1 %.4f mm   s4 %.4f mm\n", 1e3 * std::sqrt(e2[0] / std::max(rows, 1)),
               1e3 * std::sqrt(e2[1] / std::max(rows, 1)));
   std::printf("  peak force           %.2f kN\n", f_peak / 1e3);
@@ -366,9 +500,96 @@ int main(int argc, char** argv) {
               to_string(rep.state), rep.faults, rep.clamp_position[0], rep.clamp_position[1], rep.clamp_velocity[0],
               rep.clamp_velocity[1], rep.clamp_acceleration[0], rep.clamp_acceleration[1], rep.reference_rejected);
   std::printf("  log                  %s\n", out.c_str());
-  if (st != Status::kOk) {
-    std::fprintf(stderr, "loadersim-controller: simulation stopped at sample %d: %s\n", failed, to_string(st));
-    return 1;
+}
+
+/// The run's exit code. It ended in a fault (kExitFault, one line on stderr) if simulate() returned a non-ok
+/// status, if the supervisor latched any fault, or if it did not end ENGAGED: the run starts ENGAGED and a
+/// reference file has no park or off command, so any other final state is a fault's doing.
+int verdict(const Run& run) {
+  const SupervisorReport& rep = run.summary.report;
+  if (run.status != Status::kOk) {
+    std::fprintf(stderr, "loadersim-controller: simulation stopped at sample %d: %s\n", run.failed,
+                 to_string(run.status));
+    return kExitFault;
   }
-  return 0;
+  if (rep.faults == kFaultNone && rep.state == MotionState::kEngaged) return kExitOk;
+  std::fprintf(stderr, "loadersim-controller: the run ended in a fault: final state %s, fault word 0x%x\n",
+               to_string(rep.state), rep.faults);
+  return kExitFault;
+}
+
+// ---- The command line.
+
+struct Args {
+  std::string config, gains, reference, out;
+  bool print = false;
+};
+
+/// Parses the command line into `args`. Returns an exit code when the command line alone decides (--help,
+/// --version, a usage error), else nothing.
+std::optional<int> parse_args(int argc, char** argv, Args& args) {
+  for (int i = 1; i < argc; ++i) {
+    const std::string a = argv[i];
+    auto value = [&](std::string& dst) {
+      if (i + 1 >= argc) return false;
+      dst = argv[++i];
+      return true;
+    };
+    if (a == "--help" || a == "-h") return usage(std::cout, kExitOk), finish_stdout();
+    if (a == "--version") return std::cout << "loadersim-controller " << LOADERSIM_VERSION << "\n", finish_stdout();
+    if (a == "--config" && value(args.config)) continue;
+    if (a == "--gains" && value(args.gains)) continue;
+    if (a == "--reference" && value(args.reference)) continue;
+    if (a == "--out" && value(args.out)) continue;
+    if (a == "--print-config") {
+      args.print = true;
+      continue;
+    }
+    std::cerr << "loadersim-controller: unknown or incomplete argument '" << a << "'\n";
+    return usage(std::cerr, kExitBadInput);
+  }
+  if (args.config.empty() || (!args.print && (args.reference.empty() || args.out.empty())))
+    return usage(std::cerr, kExitBadInput);
+  return std::nullopt;
+}
+
+/// The configuration with the gain file over it, and the simulator built from them; false with one line in `err`.
+bool configure(const Args& args, cli::FileConfig& cfg, Simulator* sim, std::string& err) {
+  if (!cli::read_config(args.config, cfg, err)) return false;
+  if (!args.gains.empty() && !cli::read_gains(args.gains, cfg, err)) return false;
+  return sim == nullptr || cli::build_simulator(cfg, *sim, err);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  Args args;
+  if (const std::optional<int> code = parse_args(argc, argv, args)) return *code;
+  cli::FileConfig cfg;
+  std::string err;
+  if (args.print) {
+    if (!configure(args, cfg, nullptr, err)) return fail(err, kExitBadInput);
+    print_config(cfg);
+    return finish_stdout();
+  }
+  Simulator sim;
+  if (!configure(args, cfg, &sim, err)) return fail(err, kExitBadInput);
+  const Mechanism& mech = sim.controller().model().mechanism();
+  Reference ref;
+  if (const int code = read_reference(args.reference, mech, cfg.supervisor.end_stop_overtravel_m, ref, err))
+    return fail(err, code);
+  Trajectory tr;
+  if (!resample(ref, mech, sim.controller().dt_s(), args.reference, tr, err)) return fail(err, kExitBadInput);
+
+  std::string config_bytes;  // hashed into the log's header
+  if (!read_bytes(args.config, config_bytes)) return fail(args.config + ": cannot read" + reason(errno), kExitIo);
+  std::ofstream log_file;
+  if (!open_log(args.out, log_file, err)) return fail(err, kExitIo);
+  Channels channels(tr.n);
+  const Run run = run_loop(sim, tr, channels);
+  if (!write_log(log_file, args.out, args.config, fnv1a(config_bytes), args.reference, tr, channels, run.rows, err))
+    return fail(err, kExitIo);
+  print_summary(tr, channels, run, args.out);
+  if (!stdout_ok(err)) return fail(err, kExitIo);
+  return verdict(run);
 }

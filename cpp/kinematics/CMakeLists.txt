@@ -1,5 +1,7 @@
 add_library(loadersim_kinematics STATIC
-  src/mechanism.cpp
+  src/configure.cpp
+  src/kinematics.cpp
+  src/dynamics.cpp
   src/params.cpp
   src/dynamics_map.cpp
 )

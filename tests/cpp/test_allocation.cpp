@@ -24,6 +24,8 @@ std::size_t allocations_in_hot_calls(const Mechanism& model) {
   MechanismData data;
   Vector2 acc = Vector2::Zero();
   std::size_t allocations = 0;
+  double omega[2 * 20], s_out[2 * 20], sd_out[2 * 20];  // integrate_inverse_velocity: 20 samples per call
+  for (int k = 0; k < 20; ++k) omega[2 * k] = 0.1 * std::sin(0.3 * k), omega[2 * k + 1] = -0.05;
   {
     AllocationCounter counter;
     for (int k = 0; k < 10000; ++k) {
@@ -39,6 +41,7 @@ std::size_t allocations_in_hot_calls(const Mechanism& model) {
       st = inverse_dynamics(model, data, s, sd, sdd);
       st = forward_dynamics(model, data, s, sd, data.F);
       st = inverse_velocity(model, data, s, Vector2(0.1, -0.2), Frame::kPlatform);
+      if (k % 100 == 0) st = integrate_inverse_velocity(model, data, s, 20, omega, 1e-3, Frame::kPlatform, s_out, sd_out);
       st = forward(model, data, Vector2(5.0, 5.0));  // an error path
       (void)to_string(st);
       acc += data.s_ddot + data.s_dot;

@@ -78,7 +78,7 @@ Simulator make_sim(bool feedforward, int substeps = SimulationParams{}.plant_sub
 std::vector<double> run(const Simulator& sim, const Reference& r, int n) {
   std::vector<double> s(2 * n);
   SimulationLog log;
-  log.s = s.data();
+  log.s_m = s.data();
   int failed = -2;
   EXPECT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), log, &failed), Status::kOk) << failed;
   return s;
@@ -147,8 +147,8 @@ TEST(ClosedLoop, DeterministicAllocationFreeAndAccurateAgainstATenTimesFinerCoup
   const Reference r = sine(n, sim.controller().dt_s(), 2.0, 0.04, 0.025);
   std::vector<double> a(2 * n), b(2 * n);
   SimulationLog la, lb;
-  la.s = a.data();
-  lb.s = b.data();
+  la.s_m = a.data();
+  lb.s_m = b.data();
   std::size_t allocations = 1;
   {
     AllocationCounter counter;
@@ -178,7 +178,7 @@ TEST(ClosedLoop, Rk3WithExactSpoolAgreesWithRk4) {
     const Reference& r = cases[c];
     std::vector<double> sa(2 * n), sb(2 * n), pa(4 * n), pb(4 * n);
     SimulationLog la, lb;
-    la.s = sa.data(), la.pressure = pa.data(), lb.s = sb.data(), lb.pressure = pb.data();
+    la.s_m = sa.data(), la.pressure_pa = pa.data(), lb.s_m = sb.data(), lb.pressure_pa = pb.data();
     ASSERT_EQ(simulate(fast, n, r.s.data(), r.sd.data(), r.sdd.data(), la, nullptr), Status::kOk);
     ASSERT_EQ(simulate(rk4, n, r.s.data(), r.sd.data(), r.sdd.data(), lb, nullptr), Status::kOk);
     double ds = 0, dp = 0, motion = 0;
@@ -258,9 +258,9 @@ TEST(ClosedLoop, SummaryFiguresEqualTheLogsAndABatchEqualsItsRuns) {
   std::vector<double> s(2 * n), p(4 * n), power(n);
   std::vector<std::uint8_t> state(n);
   SimulationLog log;
-  log.s = s.data();
-  log.pressure = p.data();
-  log.supply_power = power.data();
+  log.s_m = s.data();
+  log.pressure_pa = p.data();
+  log.supply_power_w = power.data();
   log.state = state.data();
   SimulationSummary sum;
   ASSERT_EQ(simulate(sim, n, r.s.data(), r.sd.data(), r.sdd.data(), log, nullptr, Scenario{}, &sum), Status::kOk);
@@ -348,8 +348,8 @@ TEST(ClosedLoop, APlantFailureEndsTheRunAndFillsEveryRowAfterIt) {
   std::vector<std::uint8_t> state(n, 0xAB);
   std::vector<std::uint32_t> faults(n, 0xABCDu);
   SimulationLog log;
-  log.s = s.data(), log.valve = valve.data(), log.pressure = pressure.data(), log.roll = roll.data();
-  log.supply_power = power.data(), log.state = state.data(), log.faults = faults.data();
+  log.s_m = s.data(), log.valve = valve.data(), log.pressure_pa = pressure.data(), log.roll_rad = roll.data();
+  log.supply_power_w = power.data(), log.state = state.data(), log.faults = faults.data();
   Scenario sc;
   sc.valve_nan_at = at;  // the command reaching valve 1 is corrupted from there on
   int failed = -2;
@@ -372,6 +372,35 @@ TEST(ClosedLoop, APlantFailureEndsTheRunAndFillsEveryRowAfterIt) {
     EXPECT_EQ(faults[k], 0u) << k;
     if (HasFailure()) break;  // one sample's report is enough
   }
+}
+
+// The plant alone under valve commands (simulate_open_loop): at rest with the valves at null it stays where it
+// is (only the leakage moves it); a valve opened to extend extends it; a pose it cannot hold is reported as the
+// failure of sample 0, every row NaN.
+TEST(OpenLoop, ThePlantAloneRestsExtendsAndReportsAPoseItCannotHold) {
+  const Simulator sim = make_sim(true);
+  const int n = 1000;
+  std::vector<double> valve(2 * n, 0.0), s(2 * n, 7.0), p(4 * n, 7.0);
+  OpenLoopLog log;
+  log.s_m = s.data(), log.pressure_pa = p.data();
+  int failed = -2;
+  const Plant& plant = sim.plant();
+  PlantState x0;
+  ASSERT_EQ(plant.rest_state(Vector2(0.5, 0.5), x0), Status::kOk);
+  const Vector2 null_valve = x0.segment<2>(state::kSpool);  // the openings that hold the pose at rest
+  for (int k = 0; k < n; ++k) valve[2 * k] = null_valve(0), valve[2 * k + 1] = null_valve(1);
+  ASSERT_EQ(simulate_open_loop(sim, n, valve.data(), Vector2(0.5, 0.5), log, &failed), Status::kOk);
+  EXPECT_EQ(failed, -1);
+  EXPECT_NEAR(s[2 * (n - 1)], 0.5, 1e-6);
+  EXPECT_NEAR(s[2 * (n - 1) + 1], 0.5, 1e-6);
+  for (int k = 0; k < n; ++k) valve[2 * k] = null_valve(0) + 0.05;
+  ASSERT_EQ(simulate_open_loop(sim, n, valve.data(), Vector2(0.5, 0.5), log, &failed), Status::kOk);
+  EXPECT_GT(s[2 * (n - 1)], 0.5 + 1e-3);  // extends
+  const Status bad = simulate_open_loop(sim, n, valve.data(), Vector2(0.05, 0.05), log, &failed);
+  EXPECT_NE(bad, Status::kOk);
+  EXPECT_EQ(failed, 0);
+  for (int k = 0; k < 2 * n; ++k) ASSERT_TRUE(std::isnan(s[k])) << k;
+  for (int k = 0; k < 4 * n; ++k) ASSERT_TRUE(std::isnan(p[k])) << k;
 }
 
 }  // namespace

@@ -2,6 +2,8 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdint>
+#include <vector>
 
 #include "loadersim/controller/governor.hpp"
 
@@ -112,4 +114,34 @@ TEST(Governor, BrakesBeforeAStrokeLimitWithinTheAccelerationLimit) {
 }
 
 }  // namespace
+// govern_sequence owns the first-sample rule: a sequence whose first sample is inside the limits passes through
+// bit for bit from it; one that starts outside starts at rest on its first sample clamped into the stroke,
+// governing, and reaches the input (strided columns of an (n, 2) array, one axis per call).
+TEST(Governor, ASequenceStartsOnItsFirstSampleOrAtRestClampedIntoTheStroke) {
+  const GovernorLimits lim{0.45, 0.55, 0.8, 40.0};
+  const int n = 4000;
+  std::vector<double> in_s(2 * n), in_v(2 * n), in_a(2 * n), s(2 * n), v(2 * n), a(2 * n);
+  std::vector<std::int32_t> acted(2 * n);
+  const Sine inside{0.5, 0.02, 2.0}, outside{0.57, 0.0, 1.0};  // axis 1: a constant 2 cm past s_max
+  for (int k = 0; k < n; ++k) {
+    const double t = k * kDt;
+    in_s[2 * k] = inside.s(t), in_v[2 * k] = inside.v(t), in_a[2 * k] = inside.a(t);
+    in_s[2 * k + 1] = outside.s(t), in_v[2 * k + 1] = 0.0, in_a[2 * k + 1] = 0.0;
+  }
+  for (int i = 0; i < 2; ++i)
+    govern_sequence(n, in_s.data() + i, in_v.data() + i, in_a.data() + i, 2, lim, kDt, s.data() + i, v.data() + i,
+                    a.data() + i, acted.data() + i);
+  for (int k = 0; k < n; ++k) {
+    ASSERT_EQ(s[2 * k], in_s[2 * k]) << k;  // axis 0: passed through, first sample included
+    ASSERT_EQ(acted[2 * k], 0) << k;
+  }
+  EXPECT_EQ(s[1], 0.55);  // axis 1: at rest on the stroke limit,
+  EXPECT_EQ(v[1], 0.0);
+  EXPECT_EQ(acted[1], kGoverning | kGovernedPosition);  // governing from the first sample
+  for (int k = 1; k < n; ++k) {
+    ASSERT_LE(s[2 * k + 1], 0.55) << k;
+    ASSERT_NE(acted[2 * k + 1] & kGoverning, 0) << k;  // the input stays out of reach: never handed back
+  }
+}
+
 }  // namespace loadersim

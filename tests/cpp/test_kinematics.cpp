@@ -6,6 +6,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 #include "loadersim/kinematics/mechanism.hpp"
 #include "test_helpers.hpp"
@@ -320,6 +321,43 @@ TEST(Errors, EveryStatusIsReportedAndNoNaNEscapes) {
   }
   for (int k = 0; k <= static_cast<int>(Status::kLast); ++k)
     EXPECT_GT(std::string(to_string(static_cast<Status>(k))).size(), 1u);
+}
+
+// The integrated inverse velocity (3.3) reproduces the prescribed platform rates: the orientations of the lengths
+// it returns, differentiated by central differences, give back (ω_x, ω_y) in the platform frame, to O(dt²).
+TEST(InverseVelocity, IntegratedLengthsTurnThePlatformAtThePrescribedRates) {
+  const Mechanism m;
+  MechanismData d;
+  const double dt = 1e-3;
+  const int n = 2000;
+  std::vector<double> w(2 * n), s(2 * n), sd(2 * n);
+  for (int k = 0; k < n; ++k) {
+    const double t = k * dt;
+    w[2 * k] = 0.15 * std::sin(2.0 * 3.141592653589793 * 0.7 * t);      // rad/s about x_p
+    w[2 * k + 1] = -0.1 * std::sin(2.0 * 3.141592653589793 * 1.1 * t);  // about y_p
+  }
+  int failed = -2;
+  ASSERT_EQ(integrate_inverse_velocity(m, d, m.neutral_lengths(), n, w.data(), dt, Frame::kPlatform, s.data(),
+                                       sd.data(), &failed),
+            Status::kOk);
+  EXPECT_EQ(failed, -1);
+  double worst = 0;
+  for (int k = 1; k + 1 < n; ++k) {
+    Eigen::Matrix3d R[3];
+    for (int j = -1; j <= 1; ++j) {
+      ASSERT_EQ(forward(m, d, Vector2(s[2 * (k + j)], s[2 * (k + j) + 1])), Status::kOk);
+      R[j + 1] = d.R;
+    }
+    const Eigen::Matrix3d W = R[1].transpose() * (R[2] - R[0]) / (2 * dt);  // [ω]× in the platform frame
+    worst = std::max({worst, std::abs(W(2, 1) - w[2 * k]), std::abs(W(0, 2) - w[2 * k + 1])});
+  }
+  EXPECT_LT(worst, 1e-5);  // the rates are 0.1–0.15 rad/s; dt² terms of the differences are about 1e-7
+  // s_dot[k] is (3.3) at s[k]
+  ASSERT_EQ(inverse_velocity(m, d, Vector2(s[2 * 700], s[2 * 700 + 1]), Vector2(w[2 * 700], w[2 * 700 + 1]),
+                             Frame::kPlatform),
+            Status::kOk);
+  EXPECT_EQ(d.s_dot.x(), sd[2 * 700]);
+  EXPECT_EQ(d.s_dot.y(), sd[2 * 700 + 1]);
 }
 
 }  // namespace

@@ -4,7 +4,7 @@
 #include <gtest/gtest.h>
 
 #include "loadersim/kinematics/mechanism.hpp"
-#include "loadersim/kinematics/oracle.hpp"
+#include "oracle.hpp"
 #include "test_helpers.hpp"
 
 namespace loadersim::test {

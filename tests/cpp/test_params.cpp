@@ -6,6 +6,7 @@
 #include <limits>
 #include <ostream>
 
+#include "alloc_guard.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
 #include "test_helpers.hpp"
 
@@ -154,6 +155,32 @@ TEST(Params, TheValidationCacheGivesTheValidatedModel) {
   ASSERT_TRUE(second.configure(wider).ok());
   EXPECT_EQ(second.params().end_stop_max_m(0), p.end_stop_max_m(0) + 0.001);
   EXPECT_EQ(second.workspace_lengths(), first.workspace_lengths());  // the box does not depend on the end stops
+}
+
+// A default-constructed Mechanism is the validated default model, and it is cheap: only the first default
+// construction in a process validates (through configure()); every later one is a copy, without validation or a
+// cache look-up, so it allocates nothing.
+TEST(Params, ADefaultConstructedMechanismIsTheValidatedDefaultsAtTheCostOfACopy) {
+  const Mechanism first;
+  std::size_t allocations = 0;
+  {
+    const AllocationCounter counter;
+    const Mechanism m;
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+  const Mechanism m;
+  Mechanism configured = first;
+  ASSERT_TRUE(configured.configure(MechanismParams::defaults()).ok());
+  EXPECT_EQ(m.params().C4, configured.params().C4);
+  EXPECT_EQ(m.params().A4, configured.params().A4);
+  EXPECT_EQ(m.neutral_lengths(), configured.neutral_lengths());
+  EXPECT_EQ(m.workspace_lengths(), configured.workspace_lengths());
+  EXPECT_EQ(m.planar().b23, configured.planar().b23);
+  EXPECT_EQ(m.planar().side_b2_ik, configured.planar().side_b2_ik);
+  EXPECT_EQ(m.a1(), configured.a1());
+  EXPECT_EQ(m.b1_p(), configured.b1_p());
+  EXPECT_EQ(m.side_pitch(), configured.side_pitch());
 }
 
 }  // namespace

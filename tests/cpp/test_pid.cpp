@@ -2,6 +2,8 @@
 // saturation), derivative on the measurement, bumpless retune, refusal of non-finite input.
 #include <gtest/gtest.h>
 
+#include <vector>
+
 #include <cmath>
 #include <limits>
 
@@ -147,4 +149,27 @@ TEST(Pid, NonFiniteInputIsRefusedWithoutTouchingTheState) {
 }
 
 }  // namespace
+// pid_response, the PID over a sequence, against its linear form pid_linear (the state space the python-control
+// model uses) in the unsaturated range: two formulations of the documented discrete equation.
+TEST(Pid, TheResponseOverASequenceIsTheLinearFormsWhileNothingClips) {
+  PidGains g;
+  g.kp = 3.0, g.ki = 40.0, g.kd = 0.02, g.tau_s = 0.005;
+  const double dt = 5e-4;
+  const int n = 500;
+  std::vector<double> r(n), y(n), ff(n), u(n), v(n);
+  for (int k = 0; k < n; ++k)
+    r[k] = std::sin(0.05 * k), y[k] = 0.8 * std::sin(0.05 * k - 0.3), ff[k] = 0.1 * std::cos(0.02 * k);
+  ASSERT_EQ(pid_response(g, n, r.data(), y.data(), ff.data(), dt, u.data(), v.data()), -1);
+  const PidLinear lin = pid_linear(g, dt);
+  Eigen::Vector3d z(0.0, 0.0, y[0]);  // the first sample: no derivative kick
+  for (int k = 0; k < n; ++k) {
+    const Eigen::Vector3d w(r[k], y[k], ff[k]);
+    EXPECT_NEAR(v[k], lin.C.dot(z) + lin.D.dot(w), 1e-12) << k;
+    EXPECT_EQ(u[k], v[k]) << k;
+    z = lin.A * z + lin.B * w;
+  }
+  r[7] = std::nan("");
+  EXPECT_EQ(pid_response(g, n, r.data(), y.data(), ff.data(), dt, u.data(), v.data()), 7);  // where it stops
+}
+
 }  // namespace loadersim::test

@@ -281,12 +281,14 @@ TEST(Plant, SteppingIsDeterministicAndAllocationFree) {
     PlantState x = at_rest(plant, Vector2(0.5, 0.5));
     PlantData data;
     PlantInputs in;
+    int ok_steps = 0;
     AllocationCounter counter;
     for (int k = 0; k < 5000; ++k) {
       in.valve = Vector2(0.2 * std::sin(0.01 * k), -0.1 * std::cos(0.013 * k));
-      if (step(plant, data, x, in, 5e-4, 10) != Status::kOk) break;
+      ok_steps += step(plant, data, x, in, 5e-4, 10) == Status::kOk;  // every step must succeed
     }
     *allocations = counter.count();
+    EXPECT_EQ(ok_steps, 5000);
     return x;
   };
   std::size_t a1 = 1, a2 = 1;

@@ -118,7 +118,7 @@ Trace run(const SystemParams& p) {
   Trace out;
   out.s.resize(2 * n), out.force.resize(2 * n), out.force_ff.resize(2 * n);
   SimulationLog log;
-  log.s = out.s.data(), log.force = out.force.data(), log.force_ff = out.force_ff.data();
+  log.s_m = out.s.data(), log.force_n = out.force.data(), log.force_ff_n = out.force_ff.data();
   int failed = 0;
   EXPECT_EQ(simulate(sim, n, r.data(), rd.data(), rdd.data(), log, &failed), Status::kOk);
   return out;

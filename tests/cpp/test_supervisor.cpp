@@ -62,8 +62,8 @@ Trace run(const Simulator& sim, const Ref& r, const Scenario& sc) {
   out.state.resize(out.n);
   out.faults.resize(out.n);
   SimulationLog log;
-  log.s = out.s.data();
-  log.s_ref_applied = out.s_ref.data();
+  log.s_m = out.s.data();
+  log.s_ref_applied_m = out.s_ref.data();
   log.valve = out.valve.data();
   log.state = out.state.data();
   log.faults = out.faults.data();
@@ -370,11 +370,10 @@ TEST(Supervisor, ParkDuringEngageHoldCommandAndOffFromHold) {
   EXPECT_EQ(ta.at(499), MotionState::kEngaging);
   EXPECT_EQ(ta.at(500), MotionState::kParking);
   EXPECT_NE(ta.first(MotionState::kParked, 500), -1);
-  Scenario b;  // operator hold while engaged, then off from HOLD; a reset in OFF is accepted
+  Scenario b;  // operator hold while engaged, then off from HOLD: a hold latches no fault
   b.hold_at = 1000;
   b.off_at = 3000;
   b.engage_at = 2000;  // refused in HOLD: only OFF leaves it
-  b.reset_at = 3500;
   const Trace tb = run(sim, r, b);
   EXPECT_EQ(tb.at(999), MotionState::kEngaged);
   EXPECT_EQ(tb.at(1000), MotionState::kHold);
@@ -383,6 +382,16 @@ TEST(Supervisor, ParkDuringEngageHoldCommandAndOffFromHold) {
   EXPECT_EQ(tb.at(3000), MotionState::kOff);
   EXPECT_EQ(tb.at(n - 1), MotionState::kOff);
   EXPECT_EQ(tb.faults[n - 1], 0u);
+  Scenario c;  // a latched fault, parked, switched off: a reset in OFF clears it
+  c.overrun_at = 200;
+  c.off_at = 5000;
+  c.reset_at = 6000;
+  const Trace tc = run(sim, r, c);
+  EXPECT_EQ(tc.at(4999), MotionState::kParked);
+  EXPECT_EQ(tc.at(5000), MotionState::kOff);
+  EXPECT_NE(tc.faults[5999] & kFaultOverrun, 0u);  // still latched in OFF until the reset
+  EXPECT_EQ(tc.faults[6000], 0u);
+  EXPECT_EQ(tc.at(n - 1), MotionState::kOff);
 }
 
 TEST(Supervisor, ValidatesItsParameters) {
@@ -445,7 +454,7 @@ TEST(Supervisor, TheCalibrationIsSubtractedAndTheZeroErrorLeftIsFelt) {
     EXPECT_EQ(sim.zero_error_m(), s.displacement_offset_m - calibration);
     std::vector<double> s_true(r.s.size());
     SimulationLog log;
-    log.s = s_true.data();
+    log.s_m = s_true.data();
     Scenario where_read;
     where_read.start_where_read = true;
     EXPECT_EQ(simulate(sim, 4000, r.s.data(), r.sd.data(), r.sdd.data(), log, nullptr, where_read), Status::kOk);

@@ -16,9 +16,9 @@ DUMP = Path(os.environ.get("LOADERSIM_CPP_BUILD", Path(__file__).resolve().paren
 
 @pytest.fixture(scope="module")
 def reference():
-    exe = DUMP / "reference_dump"
-    if not exe.exists():
-        pytest.skip(f"{exe} not built (scripts/test.sh builds it before running pytest)")
+    from conftest import require_built
+
+    exe = require_built(DUMP / "reference_dump")
     return json.loads(subprocess.run([str(exe)], capture_output=True, text=True, check=True).stdout)
 
 

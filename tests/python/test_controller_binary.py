@@ -1,5 +1,6 @@
-"""loadersim-controller: a good run, and each bad input ending with exit code 2 and one line naming file,
-line and column. The binary is built by scripts/test.sh (needs libtomlplusplus-dev) before pytest runs."""
+"""loadersim-controller: a good run, each bad input ending with exit code 2 and one line naming file, line and
+column, a faulted run ending with 1, a lost log or summary with 3, and the binary on PATH after `pip install`. The
+binary is built by scripts/test.sh (needs libtomlplusplus-dev) before pytest runs."""
 
 import subprocess
 from pathlib import Path
@@ -152,7 +153,9 @@ def test_a_gain_file_round_trips_into_the_cpp_controller(exe, root, tmp_path):
     axes = list(cfg.controller.axis)
     axes[0].position.kp, axes[1].force_gain_per_n, axes[1].flow_ff_gain = 2.345678901234e6, 1.25e-5, 0.9
     cfg.controller.axis = axes
-    cfg.controller.feedforward = False
+    # id_feedforward, not feedforward: without the feed-forward the loop lags the 1 Hz reference past the
+    # following-error bound, and that run faults (exit 1)
+    cfg.controller.id_feedforward = False
     gains = cfg.write_gains(tmp_path / "gains.toml")
     config = root / "configs" / "default.toml"
     r = subprocess.run(
@@ -162,7 +165,7 @@ def test_a_gain_file_round_trips_into_the_cpp_controller(exe, root, tmp_path):
     cpp = json.loads(r.stdout)
     py = loadersim.Config.from_toml(config).with_gains(gains).to_dict()
     assert cpp["controller"] == py["controller"] == cfg.to_dict()["controller"]
-    assert cpp["controller"]["actuator1"]["kp"] == 2.345678901234e6 and cpp["controller"]["feedforward"] is False
+    assert cpp["controller"]["actuator1"]["kp"] == 2.345678901234e6 and cpp["controller"]["id_feedforward"] is False
     assert cpp["hydraulics"] == py["hydraulics"]  # the rest comes from the configuration, untouched
     # the run uses them: a log with the gain file equals a log with the same gains written into a full config
     ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
@@ -281,3 +284,136 @@ def test_zeroing_from_the_command_line(exe, root, tmp_path):
         ).returncode
         == 0
     )
+
+
+# ---- exit codes: 1 a run that ended in a fault, 3 a lost log or summary (2, bad input: the tests above)
+
+
+def step_rows(step_m: float = 0.005):
+    """At rest in the middle of the workspace, then a step of `step_m` on s1 at 0.2 s: more than a tight
+    following-error bound lets the loop lag."""
+    t = np.arange(0, 1.0, 0.01)
+    s = loadersim.Mechanism.default().inverse(np.zeros_like(t), np.zeros_like(t))
+    return list(zip(t, s[:, 0] + np.where(t >= 0.2, step_m, 0.0), s[:, 1], strict=True))
+
+
+def test_a_run_that_ends_in_a_fault_exits_1(exe, root, tmp_path):
+    ref = write_reference(tmp_path / "step.csv", "t,s1,s4", step_rows())
+    good = run(exe, root, ref, tmp_path / "good.csv")  # the default bound (10 mm) follows the step
+    assert good.returncode == 0 and good.stderr == "", good.stderr
+    tight = tmp_path / "tight.toml"
+    tight.write_text("[supervisor]\nfollowing_error_m = 0.0005\n")
+    out = tmp_path / "log.csv"
+    r = run(exe, root, ref, out, config=tight)
+    assert r.returncode == 1, r.stdout + r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and "ended in a fault" in lines[0] and "fault word 0x80" in lines[0], r.stderr
+    # the log and the summary are written whole all the same: they show what happened
+    assert "fault word 0x80" in r.stdout and f"log                  {out}" in r.stdout
+    data = np.loadtxt(out, delimiter=",", comments="#", skiprows=5)
+    assert data.shape == (1981, 29)
+    state, faults = data[:, 22].astype(int), data[:, 23].astype(int)
+    assert state[0] == 2 and state[-1] != 2  # ENGAGED at the start, not at the end
+    assert faults[0] == 0 and faults[-1] & 0x80  # the following error latched
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full (Linux)")
+def test_a_full_disk_exits_3_naming_the_log_and_reports_no_success(exe, root, tmp_path):
+    ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
+    r = run(exe, root, ref, Path("/dev/full"))
+    assert r.returncode == 3, r.stdout + r.stderr
+    lines = r.stderr.strip().splitlines()
+    assert len(lines) == 1 and lines[0].startswith("/dev/full: cannot write the log"), r.stderr
+    assert r.stdout == ""  # no summary: nothing reads as a success
+
+
+def test_an_output_that_cannot_be_opened_exits_3(exe, root, tmp_path):
+    ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
+    out = tmp_path / "no such folder" / "log.csv"
+    r = run(exe, root, ref, out)
+    assert r.returncode == 3 and r.stderr.startswith(f"{out}: cannot write") and r.stdout == "", r.stderr
+
+
+@pytest.mark.skipif(not Path("/dev/full").exists(), reason="needs /dev/full (Linux)")
+@pytest.mark.parametrize("what", ["run", "print-config", "version", "help"])
+def test_a_lost_summary_exits_3(exe, root, tmp_path, what):
+    """stdout on a full disk: the summary (or the JSON, the version, the help) is lost, and the binary says so."""
+    config = root / "configs" / "default.toml"
+    ref = write_reference(tmp_path / "ref.csv", "t,s1,s4", good_rows("s"))
+    args = {
+        "run": ["--config", str(config), "--reference", str(ref), "--out", str(tmp_path / "log.csv")],
+        "print-config": ["--config", str(config), "--print-config"],
+        "version": ["--version"],
+        "help": ["--help"],
+    }[what]
+    with open("/dev/full", "w") as full:
+        r = subprocess.run([str(exe), *args], stdout=full, stderr=subprocess.PIPE, text=True)
+    assert r.returncode == 3 and r.stderr.startswith("loadersim-controller: cannot write to stdout"), r.stderr
+    assert len(r.stderr.strip().splitlines()) == 1, r.stderr
+
+
+# ---- packaging: `pip install` puts the binary on the environment's PATH
+
+
+def test_pip_install_puts_the_binary_on_the_venv_path(exe, root, tmp_path):
+    """A fresh venv, the build requirements taken from this environment (a .pth file, no network), the package
+    built without its Python module to save time: first without toml++ (it builds, without the binary), then with
+    (the binary in the venv's bin/, found on its PATH). ≈ 1 min on 2 cores."""
+    import os
+    import shutil
+    import sys
+    import sysconfig
+    import venv
+
+    for build_requirement in ("scikit_build_core", "pybind11", "cmeel"):
+        pytest.importorskip(build_requirement)
+    env_dir = tmp_path / "venv"
+    venv.create(env_dir, with_pip=True)
+    bindir = env_dir / ("Scripts" if os.name == "nt" else "bin")
+    python = bindir / ("python.exe" if os.name == "nt" else "python")
+    site = subprocess.run(
+        [str(python), "-c", "import sysconfig; print(sysconfig.get_paths()['purelib'])"],
+        capture_output=True,
+        text=True,
+        check=True,
+    ).stdout.strip()
+    Path(site, "this_env.pth").write_text(sysconfig.get_paths()["purelib"] + "\n")  # scikit-build-core, cmeel, …
+    environ = {
+        **os.environ,
+        "CMAKE_BUILD_PARALLEL_LEVEL": "2",
+        "PATH": f"{bindir}{os.pathsep}{Path(sys.executable).parent}{os.pathsep}{os.environ['PATH']}",
+    }
+
+    def install(toml_found: bool):
+        r = subprocess.run(
+            [
+                str(python),
+                "-m",
+                "pip",
+                "install",
+                "-q",
+                "--no-deps",
+                "--no-build-isolation",
+                "--force-reinstall",
+                "-C",
+                f"build-dir={tmp_path / 'build'}",
+                "-C",
+                "cmake.define.LOADERSIM_BUILD_PYTHON=OFF",
+                "-C",
+                f"cmake.define.CMAKE_DISABLE_FIND_PACKAGE_tomlplusplus={'OFF' if toml_found else 'ON'}",
+                str(root),
+            ],
+            capture_output=True,
+            text=True,
+            env=environ,
+        )
+        assert r.returncode == 0, r.stdout + r.stderr
+
+    install(toml_found=False)
+    assert (bindir / "loadersim").exists()  # the package installed
+    assert shutil.which("loadersim-controller", path=str(bindir)) is None
+    install(toml_found=True)
+    found = shutil.which("loadersim-controller", path=environ["PATH"])
+    assert found is not None and Path(found).parent == bindir, found
+    r = subprocess.run(["loadersim-controller", "--version"], capture_output=True, text=True, env=environ)
+    assert r.returncode == 0 and r.stdout == f"loadersim-controller {loadersim.__version__}\n", r.stdout + r.stderr

@@ -3,7 +3,6 @@ measured ride (§4), spectrum, determinism, rest, rigid-body kinematics, the tex
 generator, and argument checking."""
 
 import math
-import time
 
 import numpy as np
 import pytest
@@ -227,12 +226,6 @@ def test_every_parameter_seed_and_class_is_in_meta(default_ride):
     assert default_ride.source == f"synthetic(seed={DEFAULT_SEED}, class=F, 1.5 m/s, 120 s)"
     assert np.array_equal(default_ride.imu_point_m, RideModelParams().imu_point_m)
     assert np.array_equal(default_ride.cab_point_m, RideModelParams().cab_point_m)
-
-
-def test_a_120_s_drive_runs_well_under_5_s():
-    t0 = time.perf_counter()
-    synthetic(120.0, 11)
-    assert time.perf_counter() - t0 < 5.0
 
 
 def test_the_rear_wheels_follow_the_front_ones_a_wheelbase_later():

@@ -40,8 +40,10 @@ def test_run_returns_the_contract_arrays(sim):
     assert r.status == "ok"
     assert r.state_names()[-1] == "ENGAGED"
     assert np.all(np.abs(r.valve) <= 1.0)
+    # the logged pose is the forward problem of the true lengths: the inverse problem (closed form, another
+    # algorithm than the forward one's iteration) takes it back to those lengths
     m = loadersim.Mechanism.default()
-    np.testing.assert_allclose(r.roll, m.forward(r.s).roll, atol=1e-15)
+    np.testing.assert_allclose(m.inverse(r.roll, r.pitch), r.s, rtol=0, atol=1e-12)
 
 
 def test_follows_a_2hz_sine_and_feedforward_helps(sim):
@@ -90,8 +92,12 @@ def test_open_loop_valve_moves_the_platform(sim):
     u = np.zeros((t.size, 2))
     u[:, 0] = 0.05
     out = sim.run_open_loop(t, u)
-    assert out["s"].shape == (t.size, 2)
-    assert out["s"][-1, 0] > out["s"][0, 0] + 1e-3  # extends with the valve open to extend
+    assert out.ok and out.failed_at == -1
+    assert out.s.shape == (t.size, 2) and np.all(np.isfinite(out.pressure))
+    assert out.s[-1, 0] > out.s[0, 0] + 1e-3  # extends with the valve open to extend
+    # a pose the plant cannot hold at rest is reported in the result, every row NaN
+    bad = sim.run_open_loop(t, u, s0=[0.05, 0.05])
+    assert not bad.ok and bad.failed_at == 0 and np.all(np.isnan(bad.s))
 
 
 def test_the_shipped_file_equals_the_embedded_default(root):

@@ -1,6 +1,7 @@
 """The sizing requirements of the plant (docs/hydraulics.md), computed from the configuration."""
 
 import numpy as np
+import pytest
 
 import loadersim
 from loadersim import sizing
@@ -25,11 +26,32 @@ def test_capability_exceeds_the_demand_by_1_3_at_every_instant():
             assert np.all(sizing.capability(cfg, i, f[sel], v[sel]) >= 1.3 * np.abs(f[sel])), (case, i)
 
 
-def test_capability_formula_at_rest_is_the_stall_force():
+def test_the_stall_capability_is_the_plants_blocked_force():
+    # Two formulations: sizing.capability at rest (the hydraulics' closed form, through the ServoModel) and the
+    # plant model's own equilibrium with the valve fully open and the piston blocked: the chamber pressures at
+    # which its continuity equations give ṗ = 0 (solved here), and the force they make. They differ only by the
+    # internal and null leakage the closed form leaves out (about 0.1 %).
+    from scipy.optimize import fsolve
+
     cfg = loadersim.Config.default()
-    a1 = np.pi / 4 * 0.05**2
-    a2 = a1 - np.pi / 4 * 0.028**2
-    assert sizing.capability(cfg, 0, np.array([1.0]), np.array([0.0]))[0] == np.float64(a1 * 210e5 - a2 * 2e5)
+    plant = loadersim.Simulator(cfg)._core.plant
+    for i, sign in ((0, 1.0), (0, -1.0), (1, 1.0), (1, -1.0)):
+        x = np.array(plant.rest_state([0.5, 0.5]))
+        valve = x[8:10].copy()
+        valve[i] = sign  # fully open: extend (push) or retract (pull)
+        x[8:10] = valve
+        x[10:12] = 0.0
+
+        def p_dot(p, x=x, i=i, valve=valve):
+            y = x.copy()
+            y[4 + 2 * i : 6 + 2 * i] = p * 1e5
+            return np.array(plant.derivatives(y, valve))[4 + 2 * i : 6 + 2 * i] * 1e-8
+
+        p_eq = fsolve(p_dot, x[4 + 2 * i : 6 + 2 * i] / 1e5, xtol=1e-12) * 1e5
+        assert np.max(np.abs(p_dot(p_eq / 1e5))) < 1e-6
+        force = plant.area_cap_m2[i] * p_eq[0] - plant.area_rod_m2[i] * p_eq[1]
+        cap = sizing.capability(cfg, i, np.array([sign]), np.array([0.0]))[0]
+        assert abs(force) == pytest.approx(cap, rel=2e-3), (i, sign)
 
 
 def test_natural_frequencies_and_valve_rule_in_the_middle():

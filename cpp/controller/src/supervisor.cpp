@@ -102,106 +102,235 @@ namespace {
 
 // Parks and engage ramps are slow, smooth moves: a gentle governor, so that its jerk limit never fights it.
 constexpr double kSlowGovernorHz = 3.0;
+// Velocity estimate of the measured lengths for bumpless parks: a first-order filter of the sample differences
+// with this time constant (4 samples at 2 kHz: the transducers' 2 µm noise becomes about 1 mm/s).
+constexpr double kVelocityFilterTau_s = 0.002;
+// While parking, the following-error bound is this many times the configured one, and at least the floor: a park
+// starts from wherever the platform is, at speed, with the governor's catch-up error.
+constexpr double kParkFollowingFactor = 5.0;
+constexpr double kParkFollowingFloor_m = 0.005;
+// A park stops short of the cushion by this much more (the model's cushion length is the described one).
+constexpr double kCushionGuard_m = 0.005;
+// Braking towards the cushion is asked 20 % harder than the room needs, so the governor's tracking lag and the
+// sample delay still stop it short.
+constexpr double kBrakingMargin = 1.2;
+// Hand-overs: the engage ramp hands to ENGAGED within 0.1 mm of the (soft-limited) reference; PARKING ends in
+// PARKED once the governed reference is at the park lengths (1 µm, 1 µm/s) and the readings within 0.5 mm.
+constexpr double kEngageHandover_m = 1e-4;
+constexpr double kParkedReference_m = 1e-6;
+constexpr double kParkedReference_mps = 1e-6;
+constexpr double kParkedReading_m = 5e-4;
+
+bool loop_state(MotionState s) noexcept {
+  return s == MotionState::kEngaged || s == MotionState::kParking || s == MotionState::kEngaging;
+}
+
+// The reference as given, checked: a non-finite one is refused (counted) and the last good one held, at rest.
+std::uint32_t check_reference(ServoState& st, const ControllerInputs& ci, Vector2& s_d, Vector2& v_d,
+                              Vector2& a_d) noexcept {
+  s_d = ci.s_ref, v_d = ci.s_ref_dot, a_d = ci.s_ref_ddot;
+  if (!s_d.allFinite() || !v_d.allFinite() || !a_d.allFinite()) {
+    ++st.report.reference_rejected;
+    s_d = st.last_good_ref;  // never passed on: hold the last good reference
+    v_d.setZero();
+    a_d.setZero();
+    return kFaultReferenceNonFinite;
+  }
+  st.last_good_ref = s_d;
+  return 0;
+}
+
+// The length readings: range, rate, stuck; the velocity estimate.
+std::uint32_t check_lengths(const Supervisor& sup, ServoState& st, const Vector2& s_meas, double dt) noexcept {
+  const SupervisorParams& p = sup.params();
+  const MechanismParams& mp = sup.controller().model().mechanism().params();
+  std::uint32_t fresh = 0;
+  for (int i = 0; i < 2; ++i) {
+    const double s = s_meas(i);
+    if (s < mp.end_stop_min_m(i) - p.displacement_margin_m || s > mp.end_stop_max_m(i) + p.displacement_margin_m)
+      fresh |= kFaultDisplacementRange;
+    if (st.initialised && std::abs(s - st.last_meas(i)) > p.displacement_rate_max_mps * dt)
+      fresh |= kFaultDisplacementRate;
+    if (st.initialised)
+      st.v_est(i) += ((s - st.last_meas(i)) / dt - st.v_est(i)) * dt / (kVelocityFilterTau_s + dt);
+    const bool driving = std::abs(st.last_valve(i)) > p.stuck_valve_min;
+    st.same_count[i] = (st.initialised && s == st.last_meas(i) && driving) ? st.same_count[i] + 1 : 0;
+    if (st.same_count[i] >= p.stuck_samples) fresh |= kFaultDisplacementStuck;
+  }
+  return fresh;
+}
+
+// The pressures, the supply, and the following error.
+std::uint32_t check_pressures_and_following(const Supervisor& sup, const ServoState& st, const ControllerInputs& ci,
+                                            double supply_pressure_pa) noexcept {
+  const SupervisorParams& p = sup.params();
+  const SupervisorReport& rep = st.report;
+  std::uint32_t fresh = 0;
+  for (int j = 0; j < 4; ++j) {
+    if (ci.p_meas(j) > p.pressure_max_pa || ci.p_meas(j) < p.pressure_min_pa) fresh |= kFaultPressureRange;
+    else if (ci.p_meas(j) > p.pressure_limit_pa) fresh |= kFaultPressureHigh;
+  }
+  const bool supply_expected =
+      rep.state == MotionState::kEngaged || rep.state == MotionState::kParking || rep.state == MotionState::kParked ||
+      (rep.state == MotionState::kEngaging && st.time_in_state_s >= p.engage_pressure_time_s);
+  if (supply_expected && supply_pressure_pa < p.supply_min_pa) fresh |= kFaultSupplyLost;
+  const double bound = rep.state == MotionState::kParking
+                           ? std::max(kParkFollowingFactor * p.following_error_m, kParkFollowingFloor_m)
+                           : p.following_error_m;
+  if (loop_state(rep.state) && (st.ref_s - ci.s_meas).cwiseAbs().maxCoeff() > bound) fresh |= kFaultFollowingError;
+  return fresh;
+}
+
+// Every check of one sample; the new faults (also latched into the report).
+std::uint32_t run_checks(const Supervisor& sup, ServoState& st, const ServoInputs& in, double dt, bool meas_ok,
+                         Vector2& s_d, Vector2& v_d, Vector2& a_d) noexcept {
+  const SupervisorParams& p = sup.params();
+  const ControllerInputs& ci = in.controller;
+  std::uint32_t fresh = meas_ok ? 0u : static_cast<std::uint32_t>(kFaultInputNonFinite);
+  fresh |= check_reference(st, ci, s_d, v_d, a_d);
+  if (meas_ok) {
+    fresh |= check_lengths(sup, st, ci.s_meas, dt);
+    fresh |= check_pressures_and_following(sup, st, ci, in.supervisor.supply_pressure_pa);
+    st.last_meas = ci.s_meas;
+  }
+  if (in.supervisor.last_step_duration_s > p.overrun_budget_s) fresh |= kFaultOverrun;
+  if (st.report.state == MotionState::kEngaging &&
+      st.time_in_state_s > p.engage_pressure_time_s + p.engage_timeout_s)
+    fresh |= kFaultEngageTimeout;
+  st.initialised = true;
+  st.report.faults |= fresh;
+  return fresh;
+}
+
+// The state after this sample's faults and requests (a reset while PARKED or OFF clears the latched word).
+MotionState next_state(ServoState& st, const SupervisorInputs& c, std::uint32_t fresh) noexcept {
+  SupervisorReport& rep = st.report;
+  const MotionState before = rep.state;
+  if ((fresh & kFaultsLoopLost) && before != MotionState::kOff) return MotionState::kHold;
+  if (fresh && (before == MotionState::kEngaged || before == MotionState::kEngaging)) return MotionState::kParking;
+  if (fresh && before == MotionState::kParking && (fresh & kFaultFollowingError))
+    return MotionState::kHold;  // the park itself is not followed: stop driving
+  MotionState next = before;
+  if (c.hold && before != MotionState::kOff) next = MotionState::kHold;
+  else if (c.off && (before == MotionState::kParked || before == MotionState::kHold)) next = MotionState::kOff;
+  else if (c.park && (before == MotionState::kEngaged || before == MotionState::kEngaging)) next = MotionState::kParking;
+  else if (c.engage && rep.faults == 0 && (before == MotionState::kOff || before == MotionState::kParked))
+    next = MotionState::kEngaging;
+  if (c.reset && (before == MotionState::kParked || before == MotionState::kOff)) rep.faults = fresh;
+  return next;
+}
+
+// Entering a state: the park starts where the platform is, at the speed it has (estimated); the engage ramp
+// where it is, at rest, with a fresh controller.
+void enter(ServoState& st, MotionState next, const Vector2& s_meas, bool meas_ok) noexcept {
+  st.time_in_state_s = 0.0;
+  if (next == MotionState::kParking && meas_ok) {
+    st.ref_s = s_meas;
+    st.ref_v = st.v_est;
+    st.ref_a.setZero();
+  }
+  if (next == MotionState::kEngaging) {
+    st.ref_s = meas_ok ? s_meas : st.ref_s;
+    st.ref_v.setZero();
+    st.ref_a.setZero();
+    st.controller = ControllerState{};
+  }
+}
+
+// ENGAGED, one axis: the reference passed through while it is inside every limit; the governor takes over only
+// while a limit binds, and hands back once it has caught up with the reference again. Counts what acted.
+void engaged_reference(const SupervisorParams& p, ServoState& st, int i, double s_d, double v_d, double a_d, double dt,
+                       double& s, double& v, double& a) noexcept {
+  SupervisorReport& rep = st.report;
+  const GovernorLimits lim{p.soft_min_m(i), p.soft_max_m(i), p.velocity_limit_mps(i), p.accel_limit_mps2(i)};
+  TrackState ts{s, v, 0.0, st.tracking[i]};
+  const int acted = track_reference(ts, s_d, v_d, a_d, lim, dt);
+  if (acted & kGovernedPosition) ++rep.clamp_position[i];
+  if (acted & kGovernedVelocity) ++rep.clamp_velocity[i];
+  if (acted & kGovernedJump) ++rep.clamp_velocity[i];  // a jump in the reference, governed
+  if (acted & kGovernedAcceleration) ++rep.clamp_acceleration[i];
+  s = ts.s, v = ts.v, a = ts.a;
+  st.tracking[i] = ts.tracking;
+}
+
+// PARKING, PARKED, one axis: to the park lengths, within the park acceleration, jerk and velocity. The park brakes
+// at its gentle rate unless the platform is moving towards an end stop too fast to stop short of its cushion
+// (less kCushionGuard_m) at that rate: then it brakes as hard as that needs, up to the acceleration limit. (A
+// fault reaction may cross a soft limit; it must not reach the end stop.)
+void park_reference(const Supervisor& sup, const ServoState& st, int i, double dt, double& s, double& v,
+                    double& a) noexcept {
+  const SupervisorParams& p = sup.params();
+  const ServoModel& model = sup.controller().model();
+  const MechanismParams& mp = model.mechanism().params();
+  const double park = sup.park_lengths()(i), gentle = sup.park_accel_mps2()(i);
+  const double guard = model.axis(i).cushion_length_m + kCushionGuard_m;
+  const double lo = std::min(mp.end_stop_min_m(i) + guard, park);
+  const double hi = std::max(mp.end_stop_max_m(i) - guard, park);
+  const double room = v > 0 ? hi - s : s - lo;
+  const double needed = room > 1e-9 ? v * v / (2.0 * room) : p.accel_limit_mps2(i);
+  const double amax = std::clamp(needed * kBrakingMargin, gentle, std::max(gentle, p.accel_limit_mps2(i)));
+  const double jmax = amax > gentle ? 0.0 : p.park_jerk_mps3;  // hard braking: no jerk limit
+  govern(s, v, a, park, 0.0, 0.0, GovernorLimits{lo, hi, std::max(p.park_velocity_mps, std::abs(v)), amax}, dt,
+         st.ref_a(i), jmax, kSlowGovernorHz);
+}
+
+// The governed reference of every axis for the state `next` (ENGAGED, ENGAGING, PARKING or PARKED); its
+// acceleration into a_ref.
+void governed_reference(const Supervisor& sup, ServoState& st, MotionState next, const Vector2& s_d,
+                        const Vector2& v_d, const Vector2& a_d, double dt, Vector2& a_ref) noexcept {
+  const SupervisorParams& p = sup.params();
+  for (int i = 0; i < 2; ++i) {
+    double s = st.ref_s(i), v = st.ref_v(i), a = 0;
+    const double smin = p.soft_min_m(i), smax = p.soft_max_m(i);
+    if (next == MotionState::kEngaged) {
+      engaged_reference(p, st, i, s_d(i), v_d(i), a_d(i), dt, s, v, a);
+    } else if (next == MotionState::kEngaging) {
+      const bool ramp = st.time_in_state_s >= p.engage_pressure_time_s;
+      govern(s, v, a, ramp ? std::clamp(s_d(i), smin, smax) : s, ramp ? v_d(i) : 0.0, ramp ? a_d(i) : 0.0,
+             GovernorLimits{smin, smax, p.engage_speed_mps, sup.park_accel_mps2()(i)}, dt, st.ref_a(i),
+             p.park_jerk_mps3, kSlowGovernorHz);
+    } else {
+      park_reference(sup, st, i, dt, s, v, a);
+    }
+    st.ref_s(i) = s;
+    st.ref_v(i) = v;
+    st.ref_a(i) = a;
+    a_ref(i) = a;
+  }
+}
+
+// The hand-overs at the end of a sample: the ramp to ENGAGED once it has reached the (soft-limited) reference
+// (the ENGAGED governor then closes the last 0.1 mm and catches up with its velocity), PARKING to PARKED.
+void hand_over(const Supervisor& sup, ServoState& st, MotionState next, const Vector2& s_d, const Vector2& s_meas,
+               bool meas_ok) noexcept {
+  const SupervisorParams& p = sup.params();
+  if (next == MotionState::kEngaging && st.time_in_state_s >= p.engage_pressure_time_s &&
+      (st.ref_s - s_d.cwiseMax(p.soft_min_m).cwiseMin(p.soft_max_m)).cwiseAbs().maxCoeff() < kEngageHandover_m) {
+    st.report.state = MotionState::kEngaged;
+    st.tracking = {{false, false}};
+  }
+  if (next == MotionState::kParking && (st.ref_s - sup.park_lengths()).cwiseAbs().maxCoeff() < kParkedReference_m &&
+      st.ref_v.cwiseAbs().maxCoeff() < kParkedReference_mps && meas_ok &&
+      (s_meas - sup.park_lengths()).cwiseAbs().maxCoeff() < kParkedReading_m)
+    st.report.state = MotionState::kParked;
+}
 
 }  // namespace
 
 Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch, const ServoInputs& in,
                   ServoOutputs& out) noexcept {
-  const SupervisorParams& p = sup.params();
   const Controller& ctl = sup.controller();
-  const ServoModel& model = ctl.model();
   const double dt = ctl.dt_s();
-  SupervisorReport& rep = st.report;
   const ControllerInputs& ci = in.controller;
-  std::uint32_t fresh = 0;
-
-  // ---- checks --------------------------------------------------------------------------------------------
   const bool meas_ok = ci.s_meas.allFinite() && ci.p_meas.allFinite() && std::isfinite(in.supervisor.supply_pressure_pa);
-  if (!meas_ok) fresh |= kFaultInputNonFinite;
-  Vector2 s_d = ci.s_ref, v_d = ci.s_ref_dot, a_d = ci.s_ref_ddot;
-  if (!s_d.allFinite() || !v_d.allFinite() || !a_d.allFinite()) {
-    fresh |= kFaultReferenceNonFinite;
-    ++rep.reference_rejected;
-    s_d = st.last_good_ref;  // never passed on: hold the last good reference
-    v_d.setZero();
-    a_d.setZero();
-  } else {
-    st.last_good_ref = s_d;
-  }
-  if (meas_ok) {
-    const MechanismParams& mp = model.mechanism().params();
-    for (int i = 0; i < 2; ++i) {
-      const double s = ci.s_meas(i);
-      if (s < mp.end_stop_min_m(i) - p.displacement_margin_m || s > mp.end_stop_max_m(i) + p.displacement_margin_m)
-        fresh |= kFaultDisplacementRange;
-      if (st.initialised && std::abs(s - st.last_meas(i)) > p.displacement_rate_max_mps * dt)
-        fresh |= kFaultDisplacementRate;
-      // velocity estimate: first-order filter (2 ms) of the measured differences, for bumpless parks
-      if (st.initialised) st.v_est(i) += ((s - st.last_meas(i)) / dt - st.v_est(i)) * dt / (0.002 + dt);
-      const bool driving = std::abs(st.last_valve(i)) > p.stuck_valve_min;
-      st.same_count[i] = (st.initialised && s == st.last_meas(i) && driving) ? st.same_count[i] + 1 : 0;
-      if (st.same_count[i] >= p.stuck_samples) fresh |= kFaultDisplacementStuck;
-    }
-    for (int j = 0; j < 4; ++j) {
-      if (ci.p_meas(j) > p.pressure_max_pa || ci.p_meas(j) < p.pressure_min_pa) fresh |= kFaultPressureRange;
-      else if (ci.p_meas(j) > p.pressure_limit_pa) fresh |= kFaultPressureHigh;
-    }
-    const bool supply_expected =
-        rep.state == MotionState::kEngaged || rep.state == MotionState::kParking || rep.state == MotionState::kParked ||
-        (rep.state == MotionState::kEngaging && st.time_in_state_s >= p.engage_pressure_time_s);
-    if (supply_expected && in.supervisor.supply_pressure_pa < p.supply_min_pa) fresh |= kFaultSupplyLost;
-    // While parking the bound is wider (the park starts from wherever the platform is, at speed).
-    const double bound = rep.state == MotionState::kParking ? std::max(5.0 * p.following_error_m, 0.005)
-                                                             : p.following_error_m;
-    if ((rep.state == MotionState::kEngaged || rep.state == MotionState::kParking ||
-         rep.state == MotionState::kEngaging) &&
-        (st.ref_s - ci.s_meas).cwiseAbs().maxCoeff() > bound)
-      fresh |= kFaultFollowingError;
-    st.last_meas = ci.s_meas;
-  }
-  if (in.supervisor.last_step_duration_s > p.overrun_budget_s) fresh |= kFaultOverrun;
-  if (rep.state == MotionState::kEngaging && st.time_in_state_s > p.engage_pressure_time_s + p.engage_timeout_s)
-    fresh |= kFaultEngageTimeout;
-  st.initialised = true;
-  rep.faults |= fresh;
+  Vector2 s_d, v_d, a_d;
+  const std::uint32_t fresh = run_checks(sup, st, in, dt, meas_ok, s_d, v_d, a_d);
 
-  // ---- transitions -----------------------------------------------------------------------------------------
-  const MotionState before = rep.state;
-  MotionState next = before;
-  if ((fresh & kFaultsLoopLost) && before != MotionState::kOff) {
-    next = MotionState::kHold;
-  } else if (fresh && (before == MotionState::kEngaged || before == MotionState::kEngaging)) {
-    next = MotionState::kParking;
-  } else if (fresh && before == MotionState::kParking && (fresh & kFaultFollowingError)) {
-    next = MotionState::kHold;  // the park itself is not followed: stop driving
-  } else {
-    const SupervisorInputs& c = in.supervisor;
-    if (c.hold && before != MotionState::kOff) next = MotionState::kHold;
-    else if (c.off && (before == MotionState::kParked || before == MotionState::kHold)) next = MotionState::kOff;
-    else if (c.park && (before == MotionState::kEngaged || before == MotionState::kEngaging)) next = MotionState::kParking;
-    else if (c.engage && rep.faults == 0 && (before == MotionState::kOff || before == MotionState::kParked))
-      next = MotionState::kEngaging;
-    if (c.reset && (before == MotionState::kParked || before == MotionState::kOff)) rep.faults = fresh;
-  }
-  if (next != before) {
-    st.time_in_state_s = 0.0;
-    if (next == MotionState::kParking && meas_ok) {
-      st.ref_s = ci.s_meas;  // the park starts where the platform is, at the speed it has (estimated)
-      st.ref_v = st.v_est;
-      st.ref_a.setZero();
-    }
-    if (next == MotionState::kEngaging) {  // the ramp starts where the platform is, at rest
-      st.ref_s = meas_ok ? ci.s_meas : st.ref_s;
-      st.ref_v.setZero();
-      st.ref_a.setZero();
-      st.controller = ControllerState{};
-    }
-  } else {
-    st.time_in_state_s += dt;
-  }
-  rep.state = next;
+  const MotionState next = next_state(st, in.supervisor, fresh);
+  if (next != st.report.state) enter(st, next, ci.s_meas, meas_ok);
+  else st.time_in_state_s += dt;
+  st.report.state = next;
 
-  // ---- reference for the cascade ---------------------------------------------------------------------------
   if (next == MotionState::kOff || next == MotionState::kHold) {
     out.controller = ControllerOutputs{};
     out.controller.valve.setZero();  // valves to null: the platform holds on trapped oil
@@ -214,58 +343,8 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
     return Status::kOk;
   }
   Vector2 a_ref;
-  for (int i = 0; i < 2; ++i) {
-    double s = st.ref_s(i), v = st.ref_v(i), a = 0;
-    const double smin = p.soft_min_m(i), smax = p.soft_max_m(i);
-    if (next == MotionState::kEngaged) {
-      // Pass the reference through untouched while it is inside every limit; the governor takes over only
-      // while a limit binds, and hands back once it has caught up with the reference again.
-      const GovernorLimits lim{smin, smax, p.velocity_limit_mps(i), p.accel_limit_mps2(i)};
-      TrackState ts{s, v, 0.0, st.tracking[i]};
-      const int acted = track_reference(ts, s_d(i), v_d(i), a_d(i), lim, dt);
-      if (acted & kGovernedPosition) ++rep.clamp_position[i];
-      if (acted & kGovernedVelocity) ++rep.clamp_velocity[i];
-      if (acted & kGovernedJump) ++rep.clamp_velocity[i];  // a jump in the reference, governed
-      if (acted & kGovernedAcceleration) ++rep.clamp_acceleration[i];
-      s = ts.s, v = ts.v, a = ts.a;
-      st.tracking[i] = ts.tracking;
-    } else if (next == MotionState::kEngaging) {
-      const bool ramp = st.time_in_state_s >= p.engage_pressure_time_s;
-      govern(s, v, a, ramp ? std::clamp(s_d(i), smin, smax) : s, ramp ? v_d(i) : 0.0, ramp ? a_d(i) : 0.0,
-             GovernorLimits{smin, smax, p.engage_speed_mps, sup.park_accel_mps2()(i)}, dt, st.ref_a(i),
-             p.park_jerk_mps3, kSlowGovernorHz);
-    } else {  // PARKING, PARKED: to the park lengths, within the park acceleration, jerk and velocity
-      // The park brakes at its gentle rate unless the platform is moving towards an end stop too fast to stop
-      // short of its cushion (less 5 mm) at that rate: then it brakes as hard as that needs, up to the
-      // acceleration limit. (A fault reaction may cross a soft limit; it must not reach the end stop.)
-      const MechanismParams& mp = model.mechanism().params();
-      const double guard = model.axis(i).cushion_length_m + 0.005;
-      const double lo = std::min(mp.end_stop_min_m(i) + guard, sup.park_lengths()(i));
-      const double hi = std::max(mp.end_stop_max_m(i) - guard, sup.park_lengths()(i));
-      const double room = v > 0 ? hi - s : s - lo;
-      const double needed = room > 1e-9 ? v * v / (2.0 * room) : p.accel_limit_mps2(i);
-      const double amax = std::clamp(needed * 1.2, sup.park_accel_mps2()(i),
-                                     std::max(sup.park_accel_mps2()(i), p.accel_limit_mps2(i)));
-      const double jmax = amax > sup.park_accel_mps2()(i) ? 0.0 : p.park_jerk_mps3;  // hard braking: no jerk limit
-      govern(s, v, a, sup.park_lengths()(i), 0.0, 0.0,
-             GovernorLimits{lo, hi, std::max(p.park_velocity_mps, std::abs(v)), amax}, dt, st.ref_a(i), jmax,
-             kSlowGovernorHz);
-    }
-    st.ref_s(i) = s;
-    st.ref_v(i) = v;
-    st.ref_a(i) = a;
-    a_ref(i) = a;
-  }
-  // The ramp hands over once it has reached the (soft-limited) reference; the ENGAGED governor then catches up
-  // with the reference's velocity within the normal limits.
-  if (next == MotionState::kEngaging && st.time_in_state_s >= p.engage_pressure_time_s &&
-      (st.ref_s - s_d.cwiseMax(p.soft_min_m).cwiseMin(p.soft_max_m)).cwiseAbs().maxCoeff() < 1e-4) {
-    rep.state = MotionState::kEngaged;
-    st.tracking = {{false, false}};  // the governor closes the last 0.1 mm, then hands over
-  }
-  if (next == MotionState::kParking && (st.ref_s - sup.park_lengths()).cwiseAbs().maxCoeff() < 1e-6 &&
-      st.ref_v.cwiseAbs().maxCoeff() < 1e-6 && meas_ok && (ci.s_meas - sup.park_lengths()).cwiseAbs().maxCoeff() < 5e-4)
-    rep.state = MotionState::kParked;
+  governed_reference(sup, st, next, s_d, v_d, a_d, dt, a_ref);
+  hand_over(sup, st, next, s_d, ci.s_meas, meas_ok);
   out.s_ref_applied = st.ref_s;
   ControllerInputs c = ci;
   c.s_ref = st.ref_s;
@@ -274,7 +353,7 @@ Status servo_step(const Supervisor& sup, ServoState& st, MechanismData& scratch,
   const Status result = step(ctl, st.controller, scratch, c, out.controller);
   if (result != Status::kOk) {  // cannot compute a command: valves to null, and say so
     out.controller.valve.setZero();
-    rep.state = MotionState::kHold;
+    st.report.state = MotionState::kHold;
   }
   st.last_valve = out.controller.valve;
   return result;

@@ -27,14 +27,41 @@ void fill_stopped_rows(const SimulationLog& log, int from, int n, std::uint8_t s
   auto fill = [&](double* p, int width) {
     if (p) std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n, nan);
   };
-  for (double* p : {log.s, log.s_dot, log.s_measured, log.force, log.force_demand, log.force_ff, log.valve,
-                    log.s_ref_applied})
+  for (double* p : {log.s_m, log.s_dot_mps, log.s_measured_m, log.force_n, log.force_demand_n, log.force_ff_n, log.valve,
+                    log.s_ref_applied_m})
     fill(p, 2);
-  fill(log.pressure, 4);
-  fill(log.pressure_measured, 4);
-  for (double* p : {log.supply_pressure_measured, log.supply_power, log.supply_flow, log.roll, log.pitch}) fill(p, 1);
+  fill(log.pressure_pa, 4);
+  fill(log.pressure_measured_pa, 4);
+  for (double* p : {log.supply_pressure_measured_pa, log.supply_power_w, log.supply_flow_m3ps, log.roll_rad, log.pitch_rad}) fill(p, 1);
   if (log.state) std::fill(log.state + from, log.state + n, state);
   if (log.faults) std::fill(log.faults + from, log.faults + n, faults);
+}
+
+// Row k of every channel the caller asked for: what the plant is after this sample, and what the servo saw and did.
+void log_row(const SimulationLog& log, int k, const Plant& plant, const PlantState& x, const PlantData& pdata,
+             const ServoInputs& sin, const ServoOutputs& sout, const SupervisorReport& report,
+             MechanismData& pose) noexcept {
+  const ControllerInputs& cin = sin.controller;
+  if (log.s_m) for (int i = 0; i < 2; ++i) log.s_m[2 * k + i] = x(state::kS + i);
+  if (log.s_dot_mps) for (int i = 0; i < 2; ++i) log.s_dot_mps[2 * k + i] = x(state::kSDot + i);
+  if (log.s_measured_m) for (int i = 0; i < 2; ++i) log.s_measured_m[2 * k + i] = cin.s_meas(i);
+  if (log.force_n) for (int i = 0; i < 2; ++i) log.force_n[2 * k + i] = pdata.force_hydraulic(i);
+  if (log.force_demand_n) for (int i = 0; i < 2; ++i) log.force_demand_n[2 * k + i] = sout.controller.force_demand(i);
+  if (log.force_ff_n) for (int i = 0; i < 2; ++i) log.force_ff_n[2 * k + i] = sout.controller.force_ff(i);
+  if (log.s_ref_applied_m) for (int i = 0; i < 2; ++i) log.s_ref_applied_m[2 * k + i] = sout.s_ref_applied(i);
+  if (log.pressure_pa) for (int j = 0; j < 4; ++j) log.pressure_pa[4 * k + j] = x(state::kP + j);
+  if (log.pressure_measured_pa) for (int j = 0; j < 4; ++j) log.pressure_measured_pa[4 * k + j] = cin.p_meas(j);
+  if (log.supply_pressure_measured_pa) log.supply_pressure_measured_pa[k] = sin.supervisor.supply_pressure_pa;
+  if (log.supply_power_w) log.supply_power_w[k] = pdata.supply_power_w;
+  if (log.supply_flow_m3ps) log.supply_flow_m3ps[k] = pdata.supply_flow_m3ps;
+  if (log.state) log.state[k] = static_cast<std::uint8_t>(report.state);
+  if (log.faults) log.faults[k] = report.faults;
+  if (log.roll_rad || log.pitch_rad) {
+    const bool assembled = forward(plant.mechanism(), pose, x.segment<2>(state::kS)) == Status::kOk;
+    constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+    if (log.roll_rad) log.roll_rad[k] = assembled ? pose.roll_rad : nan;
+    if (log.pitch_rad) log.pitch_rad[k] = assembled ? pose.pitch_rad : nan;
+  }
 }
 
 }  // namespace
@@ -183,26 +210,7 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     }
     acc.peak_pressure_pa = std::max(acc.peak_pressure_pa, x.segment<4>(state::kP).maxCoeff());
     acc.supply_energy_j += pdata.supply_power_w * dt;
-    if (log.s) for (int i = 0; i < 2; ++i) log.s[2 * k + i] = x(state::kS + i);
-    if (log.s_dot) for (int i = 0; i < 2; ++i) log.s_dot[2 * k + i] = x(state::kSDot + i);
-    if (log.s_measured) for (int i = 0; i < 2; ++i) log.s_measured[2 * k + i] = cin.s_meas(i);
-    if (log.force) for (int i = 0; i < 2; ++i) log.force[2 * k + i] = pdata.force_hydraulic(i);
-    if (log.force_demand) for (int i = 0; i < 2; ++i) log.force_demand[2 * k + i] = sout.controller.force_demand(i);
-    if (log.force_ff) for (int i = 0; i < 2; ++i) log.force_ff[2 * k + i] = sout.controller.force_ff(i);
-    if (log.s_ref_applied) for (int i = 0; i < 2; ++i) log.s_ref_applied[2 * k + i] = sout.s_ref_applied(i);
-    if (log.pressure) for (int j = 0; j < 4; ++j) log.pressure[4 * k + j] = x(state::kP + j);
-    if (log.pressure_measured) for (int j = 0; j < 4; ++j) log.pressure_measured[4 * k + j] = cin.p_meas(j);
-    if (log.supply_pressure_measured) log.supply_pressure_measured[k] = sin.supervisor.supply_pressure_pa;
-    if (log.supply_power) log.supply_power[k] = pdata.supply_power_w;
-    if (log.supply_flow) log.supply_flow[k] = pdata.supply_flow_m3ps;
-    if (log.state) log.state[k] = static_cast<std::uint8_t>(servo.report.state);
-    if (log.faults) log.faults[k] = servo.report.faults;
-    if (log.roll || log.pitch) {
-      const bool assembled = forward(plant.mechanism(), pose, x.segment<2>(state::kS)) == Status::kOk;
-      constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-      if (log.roll) log.roll[k] = assembled ? pose.roll_rad : nan;
-      if (log.pitch) log.pitch[k] = assembled ? pose.pitch_rad : nan;
-    }
+    log_row(log, k, plant, x, pdata, sin, sout, servo.report, pose);
   }
   if (summary) {
     acc.report = servo.report;
@@ -210,6 +218,45 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     *summary = acc;
   }
   return result;
+}
+
+Status simulate_open_loop(const Simulator& sim, int n, const double* valve, const Vector2& s0, const OpenLoopLog& log,
+                          int* failed_at) noexcept {
+  if (failed_at) *failed_at = -1;
+  if (n <= 0) return Status::kOk;
+  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
+  auto fill = [&](double* p, int width, int from) {
+    if (p) std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n, nan);
+  };
+  auto stop = [&](Status st, int k) {
+    if (failed_at) *failed_at = k;
+    for (double* p : {log.s_m, log.s_dot_mps, log.force_n}) fill(p, 2, k);
+    fill(log.pressure_pa, 4, k);
+    fill(log.supply_power_w, 1, k);
+    fill(log.supply_flow_m3ps, 1, k);
+    return st;
+  };
+  const Plant& plant = sim.plant();
+  PlantState x;
+  if (const Status st = plant.rest_state(s0, x); st != Status::kOk) return stop(st, 0);
+  PlantData data;
+  PlantInputs in;
+  const SimulationParams& sp = sim.params();
+  const double dt = sim.controller().dt_s();
+  for (int k = 0; k < n; ++k) {
+    in.valve = Vector2(valve[2 * k], valve[2 * k + 1]);
+    const Status st = step(plant, data, x, in, dt, sp.plant_substeps, sp.mechanism_update, sp.integrator);
+    if (st != Status::kOk) return stop(st, k);
+    for (int i = 0; i < 2; ++i) {
+      if (log.s_m) log.s_m[2 * k + i] = x(state::kS + i);
+      if (log.s_dot_mps) log.s_dot_mps[2 * k + i] = x(state::kSDot + i);
+      if (log.force_n) log.force_n[2 * k + i] = data.force_hydraulic(i);
+    }
+    if (log.pressure_pa) for (int j = 0; j < 4; ++j) log.pressure_pa[4 * k + j] = x(state::kP + j);
+    if (log.supply_power_w) log.supply_power_w[k] = data.supply_power_w;
+    if (log.supply_flow_m3ps) log.supply_flow_m3ps[k] = data.supply_flow_m3ps;
+  }
+  return Status::kOk;
 }
 
 Vector2 SimulationSummary::tracking_rms_m() const noexcept {

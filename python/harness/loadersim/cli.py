@@ -398,7 +398,12 @@ def _bode(found, path) -> None:
 
 
 def build_parser() -> argparse.ArgumentParser:
-    parser = argparse.ArgumentParser(prog="loadersim", description=__doc__)
+    parser = argparse.ArgumentParser(
+        prog="loadersim",
+        description="Motion planning, servo control and commissioning of the 2-DOF wheel-loader cab platform. "
+        "Every command takes --help. Exit codes: 0 ok, 1 a run ended in a fault, 2 bad input (the message names the "
+        "file, line or field), 3 a file could not be read or written.",
+    )
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
     demo = sub.add_parser(
@@ -498,16 +503,23 @@ def build_parser() -> argparse.ArgumentParser:
     return parser
 
 
+# The exit codes of every loadersim command, as the controller binary's (README, "Exit codes").
+EXIT_OK, EXIT_FAULT, EXIT_BAD_INPUT, EXIT_IO = 0, 1, 2, 3
+
+
 def main(argv: list[str] | None = None) -> int:
     args = build_parser().parse_args(argv)
     try:
         return args.func(args)
     except (ConfigFileError, ValueError) as e:
         print(f"loadersim: error: {e}", file=sys.stderr)
-        return 2
+        return EXIT_BAD_INPUT
     except RuntimeError as e:  # the closed loop stopped (the supervisor's status says why)
         print(f"loadersim: error: {e}", file=sys.stderr)
-        return 3
+        return EXIT_FAULT
+    except OSError as e:  # a file that could not be read or written: its name is in the message
+        print(f"loadersim: error: {e}", file=sys.stderr)
+        return EXIT_IO
 
 
 if __name__ == "__main__":

@@ -57,18 +57,18 @@ def _check_frame(frame: str) -> str:
 
 
 class Mechanism:
-    """Constant model of the mechanism (geometry and inertia, validated once).
+    """Constant model of the mechanism (geometry and inertia, validated once): wraps the C++ ``Mechanism``
+    (cpp/kinematics, bound as ``loadersim._core.Mechanism``).
 
     Build it with :meth:`default` or :meth:`from_toml`; it never changes afterwards.
     """
 
     def __init__(self, params: _core.MechanismParams | None = None, *, source: str = "parameters"):
-        self._model = _core.Model()
-        if params is not None:
-            error = self._model.configure(params)
-            if error is not None:
-                field, message = error
-                raise ValueError(f"{source}: {field}: {message}")
+        self._model = _core.Mechanism()  # C++ Mechanism; configured here, validated once per parameter set
+        error = self._model.configure(_core.MechanismParams.defaults() if params is None else params)
+        if error is not None:
+            field, message = error
+            raise ValueError(f"{source}: {field}: {message}")
 
     # ---- construction ---------------------------------------------------------------------------------
     @classmethod
@@ -81,7 +81,7 @@ class Mechanism:
         """Read the ``[mechanism]`` table of a loadersim TOML file; errors name the file, line and field."""
         params, locate = mechanism_params_from_toml(path)
         model = cls.__new__(cls)
-        model._model = _core.Model()
+        model._model = _core.Mechanism()
         error = model._model.configure(params)
         if error is not None:
             field, message = error

@@ -7,7 +7,7 @@ The paper's kinematic layer (what its study uses):
   3. the low-pass limit f_gr: a Butterworth filter of ``filter_order`` — causal (``sosfilt``, as it must run in
      real time) or, offline, zero-phase (``sosfiltfilt``);
   4. the inverse velocity problem (3.3) at the current pose, s_dot = J⁻¹·(ω_x, ω_y) in the platform frame,
-     integrated to s by RK4 in C++ (``Model.integrate_inverse_velocity``);
+     integrated to s by RK4 in C++ (``integrate_inverse_velocity``, cpp/kinematics);
   5. from it ω_z (3.2), the velocity of O_k (3.4), the drive forces F1, F4 (3.6–3.7) and powers N_i = F_i·ṡ_i.
 
 The reference the controller gets:

@@ -15,7 +15,7 @@ from . import _core
 from .config import ConfigFileError
 from .settings import Config
 
-__all__ = ["FAULTS", "SimulationResult", "Simulator", "fault_names"]
+__all__ = ["FAULTS", "OpenLoopResult", "SimulationResult", "Simulator", "fault_names"]
 
 STATES = ("OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD")
 # The latched fault word's bits, in order (cpp/controller/include/loadersim/controller/supervisor.hpp).
@@ -79,14 +79,68 @@ def _derivative(x: np.ndarray, dt: float) -> np.ndarray:
     return np.gradient(x, dt, axis=0, edge_order=2)
 
 
+# The binding's keys are the C++ log's fields, units in their names (SimulationLog, OpenLoopLog in
+# cpp/sim/simulator.hpp); the results keep the public names, their units in the field comments.
+_CLOSED_LOOP = {
+    "s_m": "s",
+    "s_dot_mps": "s_dot",
+    "s_measured_m": "s_measured",
+    "s_ref_applied_m": "s_ref_applied",
+    "force_n": "force",
+    "force_demand_n": "force_demand",
+    "force_ff_n": "force_ff",
+    "valve": "valve",
+    "pressure_pa": "pressure",
+    "pressure_measured_pa": "pressure_measured",
+    "supply_pressure_measured_pa": "supply_pressure_measured",
+    "supply_power_w": "supply_power",
+    "supply_flow_m3ps": "supply_flow",
+    "roll_rad": "roll",
+    "pitch_rad": "pitch",
+    "state": "state",
+    "faults": "faults",
+    "status": "status",
+    "failed_at": "failed_at",
+    "events": "events",
+}
+_OPEN_LOOP = {
+    k: _CLOSED_LOOP[k]
+    for k in ("s_m", "s_dot_mps", "force_n", "pressure_pa", "supply_power_w", "supply_flow_m3ps", "status", "failed_at")
+}
+
+
+def _public(out: dict, names: dict) -> dict:
+    return {public: out[cpp] for cpp, public in names.items()}
+
+
+@dataclass
+class OpenLoopResult:
+    t: np.ndarray  # (N,) s
+    valve: np.ndarray  # (N, 2) commands applied, −1..1
+    s: np.ndarray  # (N, 2) lengths after each sample's step, m
+    s_dot: np.ndarray  # (N, 2) m/s
+    force: np.ndarray  # (N, 2) A1·p1 − A2·p2, N
+    pressure: np.ndarray  # (N, 4) p1 cap, p1 rod, p4 cap, p4 rod, Pa
+    supply_power: np.ndarray  # (N,) W
+    supply_flow: np.ndarray  # (N,) m³/s
+    status: str = "ok"  # "ok", or the status the run stopped on
+    failed_at: int = -1  # the sample it stopped at (its rows and the later ones NaN), or −1
+
+    @property
+    def ok(self) -> bool:
+        return self.status == "ok"
+
+
 class Simulator:
-    """``Simulator(cfg)`` validates the whole configuration (errors name the field) and runs it."""
+    """``Simulator(cfg)`` validates the whole configuration (errors name the field) and runs it: wraps the C++
+    ``Simulator`` (cpp/sim, bound as ``loadersim._core.Simulator``); ``run`` is its ``simulate()``, ``run_open_loop``
+    its ``simulate_open_loop()``."""
 
     def __init__(self, cfg: Config | None = None):
         self.cfg = cfg.copy() if cfg is not None else Config.default()
         c = self.cfg
         try:
-            self._core = _core.SimulatorCore(
+            self._core = _core.Simulator(
                 c.mechanism, c.hydraulics, c.truth, c.controller, c.sensors, c.simulation, c.supervisor
             )
         except ValueError as e:
@@ -140,43 +194,16 @@ class Simulator:
         rd = _derivative(r, self.dt_s) if s_ref_dot is None else np.asarray(s_ref_dot, dtype=float)
         rdd = _derivative(rd, self.dt_s) if s_ref_ddot is None else np.asarray(s_ref_ddot, dtype=float)
         out = self._core.run(r, np.ascontiguousarray(rd), np.ascontiguousarray(rdd), start)
-        return SimulationResult(
-            t=t,
-            s_ref=r,
-            **{
-                k: out[k]
-                for k in (
-                    "s",
-                    "s_dot",
-                    "s_measured",
-                    "s_ref_applied",
-                    "force",
-                    "force_demand",
-                    "force_ff",
-                    "valve",
-                    "pressure",
-                    "pressure_measured",
-                    "supply_pressure_measured",
-                    "supply_power",
-                    "supply_flow",
-                    "roll",
-                    "pitch",
-                    "state",
-                    "faults",
-                    "status",
-                    "failed_at",
-                    "events",
-                )
-            },
-        )
+        return SimulationResult(t=t, s_ref=r, **_public(out, _CLOSED_LOOP))
 
-    def run_open_loop(self, t, valve, s0=None) -> dict:
-        """The plant alone under valve commands (N, 2), starting at rest at s0 (default: the park lengths)."""
+    def run_open_loop(self, t, valve, s0=None) -> OpenLoopResult:
+        """The plant alone under valve commands (N, 2), starting at rest at s0 (default: the park lengths); the
+        C++ ``simulate_open_loop``. Like :meth:`run`, a failure is reported in the result (``status``,
+        ``failed_at``, its rows NaN from there on), not raised."""
         t = self._check_time(t)
         u = np.ascontiguousarray(np.asarray(valve, dtype=float))
         if u.shape != (t.size, 2):
             raise ValueError(f"valve must have shape ({t.size}, 2) like t, got {u.shape}")
         s0 = np.asarray(self._core.park_lengths if s0 is None else s0, dtype=float)
         out = self._core.run_open_loop(u, s0)
-        out["t"] = t
-        return out
+        return OpenLoopResult(t=t, valve=u, **_public(out, _OPEN_LOOP))

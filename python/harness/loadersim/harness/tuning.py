@@ -417,6 +417,118 @@ def _reference_velocity_gain(points: list) -> np.ndarray:
     return 1.0 / ref[0].flow_scale
 
 
+def _strict(constraints: Constraints) -> Constraints:
+    """The limits the search works to: slightly tighter, so that the final check on the 600-point frequency grid
+    (the optimiser uses n_freqs_search points) does not fail by a hair at a point it pushed to a boundary. The
+    margins are a few times the largest grid difference seen (Ms 0.004, peak |T| 2e-4, PM/GM 0.05); ζ comes
+    from the eigenvalues, which no frequency grid changes."""
+    return replace(
+        constraints,
+        pm_deg=constraints.pm_deg + 0.3,
+        gm_db=constraints.gm_db + 0.1,
+        ms=constraints.ms - 0.01,
+        peak_t=constraints.peak_t - 0.004,
+        ff_gain_db=constraints.ff_gain_db - 0.02,
+        ff_gain_db_nominal=constraints.ff_gain_db_nominal - 0.02,
+    )
+
+
+@dataclass
+class _Search:
+    """One tuning run's search: the cost over the active points, the global search (differential evolution)
+    and the local polish (Nelder–Mead restarts)."""
+
+    bounds: list
+    ff: list
+    vgain: float
+    strict: Constraints
+    n_freqs: int
+    pool: ThreadPoolExecutor
+    tracking: list
+    maxiter: int
+    popsize: int
+    seed: int
+    polish_iter: int
+
+    def _figures(self, x, active):
+        lo, hi = np.array([b[0] for b in self.bounds]), np.array([b[1] for b in self.bounds])
+        return _figures(
+            np.clip(x, lo, hi), active, self.ff, self.vgain, self.strict, self.n_freqs, self.pool, self.tracking
+        )
+
+    def round(self, rnd, rounds, active, best, global_search, progress):
+        """A local search from `best` first; the global search where that leaves a constraint broken (or always,
+        on request), then a local polish of its result. Returns (the new best, evaluations)."""
+        from scipy.optimize import differential_evolution, minimize
+
+        lo, hi = np.array([b[0] for b in self.bounds]), np.array([b[1] for b in self.bounds])
+        count, seen = [0], [np.inf, False]  # evaluations; best score seen this round, and whether it is feasible
+
+        def show():
+            state = f"best score {seen[0]:.4f}" + (" (every constraint met)" if seen[1] else "")
+            print(
+                f"\r  round {rnd + 1}/{rounds}: {len(active)} active points, {count[0]} evaluations, {state}   ",
+                end="",
+                file=sys.stderr,
+                flush=True,
+            )
+
+        def cost(x):
+            count[0] += 1
+            fig = self._figures(x, active)
+            sc = _score(*fig)
+            if sc < seen[0]:
+                seen[0], seen[1] = sc, _feasible(*fig[1:])
+            if progress and count[0] % 20 == 0:
+                show()
+            return sc
+
+        def report(xk, convergence=0.0):
+            if progress:
+                show()
+
+        def search(x0):
+            res = differential_evolution(
+                cost,
+                self.bounds,
+                x0=x0,
+                maxiter=self.maxiter,
+                popsize=self.popsize,
+                seed=self.seed + rnd,
+                tol=1e-6,
+                polish=False,
+                init="sobol",
+                callback=report,
+            )
+            return res.x if res.fun <= cost(x0) else x0
+
+        def polish(x0):  # Nelder–Mead copes with the max/min kinks of the objective; each restart from its
+            x = x0  # own result re-opens a simplex that collapsed against a constraint
+            for step in (0.05, 0.03, 0.02):
+                loc = minimize(
+                    cost,
+                    x,
+                    method="Nelder-Mead",
+                    options={
+                        "maxfev": self.polish_iter // 3,
+                        "xatol": 1e-4,
+                        "fatol": 1e-6,
+                        "initial_simplex": _simplex(x, step),
+                    },
+                )
+                if loc.fun <= cost(x):
+                    x = np.clip(loc.x, lo, hi)
+            return x
+
+        best = polish(best)
+        if global_search == "always" or (global_search == "auto" and not _feasible(*self._figures(best, active)[1:])):
+            best = polish(search(best))
+        if progress:
+            show()
+            print(file=sys.stderr)
+        return best, count[0]
+
+
 def tune(
     cfg: Config,
     poses=None,
@@ -444,24 +556,10 @@ def tune(
     back no worse. With `active_set` the search starts on four corner plants per pose and adds the worst
     failing points round by round (fewer evaluations per candidate); by default every point is searched at once.
     Deterministic for a given seed."""
-    from scipy.optimize import differential_evolution, minimize
-
     if global_search not in ("auto", "always", "never"):
         raise ValueError(f"global_search must be 'auto', 'always' or 'never', got {global_search!r}")
     t0 = time.perf_counter()
-    # the search works to slightly tighter limits, so that the final check on the 600-point frequency grid
-    # (the optimiser uses n_freqs_search points) does not fail by a hair at a point it pushed to a boundary.
-    # The margins are a few times the largest grid difference seen (Ms 0.004, peak |T| 2e-4, PM/GM 0.05); ζ
-    # comes from the eigenvalues, which no frequency grid changes.
-    strict = replace(
-        constraints,
-        pm_deg=constraints.pm_deg + 0.3,
-        gm_db=constraints.gm_db + 0.1,
-        ms=constraints.ms - 0.01,
-        peak_t=constraints.peak_t - 0.004,
-        ff_gain_db=constraints.ff_gain_db - 0.02,
-        ff_gain_db_nominal=constraints.ff_gain_db_nominal - 0.02,
-    )
+    strict = _strict(constraints)
     points = build_points(cfg, truths, poses, workers)
     start = [AxisGainVector.from_config(cfg, a) for a in range(2)]
     ff = [(g.flow_ff_gain, g.id_ff_gain) for g in start]
@@ -471,84 +569,14 @@ def tune(
     active = _initial_active(points, constraints.enforce_ff) if active_set else list(points)
     active += [p for p in tracking if p not in active]
     bounds = _bounds(search_flow)
-    lo, hi = np.array([b[0] for b in bounds]), np.array([b[1] for b in bounds])
     best = _encode(start, vgain, search_flow)
     evals = 0
     pool = ThreadPoolExecutor(max_workers=max(1, workers))
     try:
+        ctx = _Search(bounds, ff, vgain, strict, n_freqs_search, pool, tracking, maxiter, popsize, seed, polish_iter)
         for rnd in range(rounds):
-            count, seen = [0], [np.inf, False]  # evaluations; best score seen this round, and whether it is feasible
-
-            def show(rnd=rnd, count=count, seen=seen, active=active):
-                state = f"best score {seen[0]:.4f}" + (" (every constraint met)" if seen[1] else "")
-                print(
-                    f"\r  round {rnd + 1}/{rounds}: {len(active)} active points, {count[0]} evaluations, {state}   ",
-                    end="",
-                    file=sys.stderr,
-                    flush=True,
-                )
-
-            def cost(x, active=active, count=count, seen=seen):
-                count[0] += 1
-                fig = _figures(np.clip(x, lo, hi), active, ff, vgain, strict, n_freqs_search, pool, tracking)
-                sc = _score(*fig)
-                if sc < seen[0]:
-                    seen[0], seen[1] = sc, _feasible(*fig[1:])
-                if progress and count[0] % 20 == 0:
-                    show()
-                return sc
-
-            def report(xk, convergence=0.0):
-                if progress:
-                    show()
-
-            def search(x0, rnd=rnd):
-                res = differential_evolution(
-                    cost,
-                    bounds,
-                    x0=x0,
-                    maxiter=maxiter,
-                    popsize=popsize,
-                    seed=seed + rnd,
-                    tol=1e-6,
-                    polish=False,
-                    init="sobol",
-                    callback=report,
-                )
-                return res.x if res.fun <= cost(x0) else x0
-
-            def polish(x0):  # Nelder–Mead copes with the max/min kinks of the objective; each restart from its
-                x = x0  # own result re-opens a simplex that collapsed against a constraint
-                for step in (0.05, 0.03, 0.02):
-                    loc = minimize(
-                        cost,
-                        x,
-                        method="Nelder-Mead",
-                        options={
-                            "maxfev": polish_iter // 3,
-                            "xatol": 1e-4,
-                            "fatol": 1e-6,
-                            "initial_simplex": _simplex(x, step),
-                        },
-                    )
-                    if loc.fun <= cost(x):
-                        x = np.clip(loc.x, lo, hi)
-                return x
-
-            def feasible_score(x, active=active):
-                return _feasible(
-                    *_figures(np.clip(x, lo, hi), active, ff, vgain, strict, n_freqs_search, pool, tracking)[1:]
-                )
-
-            # a local search from the current gains first; the global search where that leaves a constraint
-            # broken (or always, on request), then a local polish of its result
-            best = polish(best)
-            if global_search == "always" or (global_search == "auto" and not feasible_score(best)):
-                best = polish(search(best))
-            evals += count[0]
-            if progress:
-                show()
-                print(file=sys.stderr)
+            best, count = ctx.round(rnd, rounds, active, best, global_search, progress)
+            evals += count
             fails = _figures_each(best, points, ff, vgain, strict, 600, pool, tracking)
             new = sorted(((v, p) for v, p in fails if v > 1e-12 and p not in active), key=lambda t: -t[0])
             if not new:

@@ -419,6 +419,122 @@ def preset(name: str) -> tuple[RideModelParams, CabParams | None, int]:
     raise ValueError(f"preset must be one of {', '.join(repr(p) for p in PRESETS)}, got {name!r}")
 
 
+def _resolve(preset, seed, params, cab, overrides: dict):
+    """The ride's body parameters, cab parameters (None: no cab) and seed, from the preset and what the caller
+    gave; bad arguments raise, naming them."""
+    if not isinstance(preset, str) or preset not in PRESETS:
+        raise ValueError(f"preset must be one of {', '.join(repr(p) for p in PRESETS)}, got {preset!r}")
+    base_params, base_cab, default_seed = globals()["preset"](preset)
+    seed = default_seed if seed is None else seed
+    if isinstance(seed, bool | np.bool_) or not isinstance(seed, int | np.integer) or seed < 0:
+        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
+    if params is not None and not isinstance(params, RideModelParams):
+        raise ValueError(f"params must be a RideModelParams, got {type(params).__name__}")
+    if cab is not None and not isinstance(cab, CabParams):
+        raise ValueError(f"cab must be a CabParams, got {type(cab).__name__}")
+    if cab is not None and base_cab is None:
+        raise ValueError(f"cab parameters were given with preset {preset!r}, which has no cab: use preset='cab'")
+    unknown = sorted(set(overrides) - {f.name for f in fields(RideModelParams)})
+    if unknown:
+        raise TypeError(f"synthetic() got unknown keyword argument(s): {', '.join(unknown)}")
+    base = base_params if params is None else params
+    if overrides.get("terrain_class", base.terrain_class) != base.terrain_class and "terrain_gd_n0_m3" not in overrides:
+        overrides["terrain_gd_n0_m3"] = None
+    p = replace(base, **overrides)
+    cab_params = base_cab if cab is None else cab
+    return p, cab_params, seed
+
+
+def _body_motion(p: RideModelParams, q, dq, ddq):
+    """The body's roll and pitch, its rate ω and angular acceleration α (body axes), the specific force of gravity
+    and heave at its centre of gravity, and the specific force at P1: R = Ry(pitch)·Rx(roll)."""
+    pitch, roll = q[:, 1], q[:, 2]
+    dpitch, droll = dq[:, 1], dq[:, 2]
+    ddpitch, ddroll = ddq[:, 1], ddq[:, 2]
+    sr, cr, sp, cp = np.sin(roll), np.cos(roll), np.sin(pitch), np.cos(pitch)
+    omega = np.column_stack([droll, dpitch * cr, -dpitch * sr])
+    alpha = np.column_stack([ddroll, ddpitch * cr - dpitch * droll * sr, -ddpitch * sr - dpitch * droll * cr])
+    up_g = (G_MPS2 + ddq[:, [0]]) * np.column_stack([-sp, sr * cp, cr * cp])  # specific force at G, body axes
+    r = np.asarray(p.imu_point_m) - np.asarray(p.cog_m)
+    accel = np.cross(alpha, r) + np.cross(omega, np.cross(omega, r)) + up_g
+    return roll, pitch, omega, alpha, up_g, accel
+
+
+@dataclass
+class _BodyRun:
+    """The body's ride as the cab model needs it: the ground under the tyres, the body's states over the warm-up
+    and the ride, and its motion at P1 over the ride."""
+
+    dt: float
+    n_warm: int
+    u: np.ndarray
+    du: np.ndarray
+    q: np.ndarray
+    dq: np.ndarray
+    ddq: np.ndarray
+    body: dict
+    alpha: np.ndarray
+    up_g: np.ndarray
+
+
+def _cab_ride(cab_model, cab_params, model, p, run: _BodyRun, meta, warnings, rate_hz):
+    """The cab on its mounts over the body's ride: its ω, specific force at P1, roll and pitch; its figures into
+    ``meta["cab"]``, a snubber warning into ``warnings``."""
+    # the cab starts at rest on the body eight of its own (shorter) time constants before the ride
+    cab_decay = 2.0 * np.pi * min(cab_model.natural_frequencies_hz().values()) * cab_params.mount_damping_ratio
+    n_cab = run.n_warm - min(math.ceil(min(8.0 / cab_decay, 30.0) * rate_hz), run.n_warm) if cab_decay > 0 else 0
+    xb = np.hstack([run.q[n_cab:], run.dq[n_cab:]])
+    sim = cab_model.simulate(model, run.dt, run.u[n_cab:], run.du[n_cab:], xb, run.ddq[n_cab:])
+    x, dx, ddx = (a[run.n_warm - n_cab :] for a in sim)
+    omega, accel, roll, pitch = cab_model.kinematics(
+        p.imu_point_m, run.body["roll"], run.body["pitch"], run.body["omega"], run.alpha, run.up_g, x, dx, ddx
+    )
+    defl = cab_model.mount_deflection_m(x)
+    travel = cab_params.mount_travel_m
+    snub = float(np.mean(np.any(np.abs(defl) > travel, axis=(1, 2))))
+    meta["cab"] = dict(
+        asdict(cab_params),
+        natural_frequencies_hz=cab_model.natural_frequencies_hz(),
+        damping_ratios=cab_model.damping_ratios(),
+        static_mount_deflection_m=cab_model.static_mount_deflection_m().tolist(),
+        max_mount_deflection_m=np.max(np.abs(defl), axis=(0, 1)).tolist(),  # x, y, z over every mount
+        snubber_contact_fraction=snub,
+    )
+    if snub > LIFT_OFF_WARNING_FRACTION:
+        warnings.append(
+            f"synthetic: a cab mount would pass its {1e3 * travel:g} mm travel to the snubber in "
+            f"{100 * snub:.1f} % of the samples (the linear mount does not represent the snubber)"
+        )
+    return omega, accel, roll, pitch
+
+
+def _ride_meta(p, model, preset, seed, rate_hz, duration_s, q, warmup_s, load_ratio, lift, body) -> dict:
+    """Every parameter of the body ride, its seed and its derived figures (``meta``; the cab's are added later)."""
+    meta = asdict(p)
+    meta.update(
+        preset=preset,
+        seed=int(seed),
+        terrain_class=p.terrain_class,
+        gd_n0_m3=p.gd_n0_m3,
+        rate_hz=float(rate_hz),
+        duration_s=float(duration_s),
+        g_mps2=G_MPS2,
+        tyre_damping_nspm=model.c,
+        tyre_contact_lengths_m=list(model.contact_lengths_m()) if p.tyre_enveloping else None,
+        lug_frequency_hz=p.lug_frequency_hz,
+        natural_frequencies_hz=model.natural_frequencies_hz(),
+        damping_ratios=model.damping_ratios(),
+        static_tyre_loads_n=model.static_tyre_loads_n().tolist(),
+        rear_axle_roll_range_deg=float(np.degrees(np.ptp(q[:, 3]))),
+        warmup_s=warmup_s,
+        min_tyre_load_ratio=float(load_ratio.min()),
+        tyre_lift_off_fraction=lift,
+        body=body,
+        cab=None,
+    )
+    return meta
+
+
 def synthetic(
     duration_s: float = 120.0,
     seed: int | None = None,
@@ -450,29 +566,10 @@ def synthetic(
     """
     _check_real("duration_s", duration_s, lower=0.0, strict=True)
     _check_real("rate_hz", rate_hz, lower=0.0, strict=True)
-    if not isinstance(preset, str) or preset not in PRESETS:
-        raise ValueError(f"preset must be one of {', '.join(repr(p) for p in PRESETS)}, got {preset!r}")
-    base_params, base_cab, default_seed = globals()["preset"](preset)
-    seed = default_seed if seed is None else seed
-    if isinstance(seed, bool | np.bool_) or not isinstance(seed, int | np.integer) or seed < 0:
-        raise ValueError(f"seed must be a non-negative integer, got {seed!r}")
-    if params is not None and not isinstance(params, RideModelParams):
-        raise ValueError(f"params must be a RideModelParams, got {type(params).__name__}")
-    if cab is not None and not isinstance(cab, CabParams):
-        raise ValueError(f"cab must be a CabParams, got {type(cab).__name__}")
-    if cab is not None and base_cab is None:
-        raise ValueError(f"cab parameters were given with preset {preset!r}, which has no cab: use preset='cab'")
     named = {"terrain_class": terrain_class, "speed_mps": speed_mps, "imu_point_m": imu_point_m}
     named["cab_point_m"] = cab_point_m
     overrides.update({k: v for k, v in named.items() if v is not None})
-    unknown = sorted(set(overrides) - {f.name for f in fields(RideModelParams)})
-    if unknown:
-        raise TypeError(f"synthetic() got unknown keyword argument(s): {', '.join(unknown)}")
-    base = base_params if params is None else params
-    if overrides.get("terrain_class", base.terrain_class) != base.terrain_class and "terrain_gd_n0_m3" not in overrides:
-        overrides["terrain_gd_n0_m3"] = None
-    p = replace(base, **overrides)
-    cab_params = base_cab if cab is None else cab
+    p, cab_params, seed = _resolve(preset, seed, params, cab, overrides)
     model = RideModel(p)
     cab_model = None if cab_params is None else CabModel(cab_params, body_cog_m=p.cog_m)
 
@@ -511,67 +608,14 @@ def synthetic(
         for name, f in lift.items()
         if f > LIFT_OFF_WARNING_FRACTION
     ]
-    pitch, roll = q[:, 1], q[:, 2]
-    dpitch, droll = dq[:, 1], dq[:, 2]
-    ddpitch, ddroll = ddq[:, 1], ddq[:, 2]
-    # R = Ry(pitch)·Rx(roll): body rate, its derivative, and the world's "up" in body axes.
-    sr, cr, sp, cp = np.sin(roll), np.cos(roll), np.sin(pitch), np.cos(pitch)
-    omega = np.column_stack([droll, dpitch * cr, -dpitch * sr])
-    alpha = np.column_stack([ddroll, ddpitch * cr - dpitch * droll * sr, -ddpitch * sr - dpitch * droll * cr])
-    up_g = (G_MPS2 + ddq[:, [0]]) * np.column_stack([-sp, sr * cp, cr * cp])  # specific force at G, body axes
-    r = np.asarray(p.imu_point_m) - np.asarray(p.cog_m)
-    accel = np.cross(alpha, r) + np.cross(omega, np.cross(omega, r)) + up_g
+    roll, pitch, omega, alpha, up_g, accel = _body_motion(p, q, dq, ddq)
     t = t - t[0]
     body = {"t": t, "omega": omega, "accel": accel, "roll": roll, "pitch": pitch}
 
-    meta = asdict(p)
-    meta.update(
-        preset=preset,
-        seed=int(seed),
-        terrain_class=p.terrain_class,
-        gd_n0_m3=p.gd_n0_m3,
-        rate_hz=float(rate_hz),
-        duration_s=float(duration_s),
-        g_mps2=G_MPS2,
-        tyre_damping_nspm=model.c,
-        tyre_contact_lengths_m=list(model.contact_lengths_m()) if p.tyre_enveloping else None,
-        lug_frequency_hz=f_lug,
-        natural_frequencies_hz=freqs,
-        damping_ratios=zetas,
-        static_tyre_loads_n=model.static_tyre_loads_n().tolist(),
-        rear_axle_roll_range_deg=float(np.degrees(np.ptp(q[:, 3]))),
-        warmup_s=n_warm * dt,
-        min_tyre_load_ratio=float(load_ratio.min()),
-        tyre_lift_off_fraction=lift,
-        body=body,
-        cab=None,
-    )
+    meta = _ride_meta(p, model, preset, seed, rate_hz, duration_s, q, n_warm * dt, load_ratio, lift, body)
     if cab_model is not None:
-        # the cab starts at rest on the body eight of its own (shorter) time constants before the ride
-        cab_decay = 2.0 * np.pi * min(cab_model.natural_frequencies_hz().values()) * cab_params.mount_damping_ratio
-        n_cab = n_warm - min(math.ceil(min(8.0 / cab_decay, 30.0) * rate_hz), n_warm) if cab_decay > 0 else 0
-        xb = np.hstack([q_all[n_cab:], dq_all[n_cab:]])
-        sim = cab_model.simulate(model, dt, u[n_cab:], du[n_cab:], xb, ddq_all[n_cab:])
-        x, dx, ddx = (a[n_warm - n_cab :] for a in sim)
-        omega, accel, roll, pitch = cab_model.kinematics(
-            p.imu_point_m, body["roll"], body["pitch"], body["omega"], alpha, up_g, x, dx, ddx
-        )
-        defl = cab_model.mount_deflection_m(x)
-        travel = cab_params.mount_travel_m
-        snub = float(np.mean(np.any(np.abs(defl) > travel, axis=(1, 2))))
-        meta["cab"] = dict(
-            asdict(cab_params),
-            natural_frequencies_hz=cab_model.natural_frequencies_hz(),
-            damping_ratios=cab_model.damping_ratios(),
-            static_mount_deflection_m=cab_model.static_mount_deflection_m().tolist(),
-            max_mount_deflection_m=np.max(np.abs(defl), axis=(0, 1)).tolist(),  # x, y, z over every mount
-            snubber_contact_fraction=snub,
-        )
-        if snub > LIFT_OFF_WARNING_FRACTION:
-            warnings.append(
-                f"synthetic: a cab mount would pass its {1e3 * travel:g} mm travel to the snubber in "
-                f"{100 * snub:.1f} % of the samples (the linear mount does not represent the snubber)"
-            )
+        run = _BodyRun(dt, n_warm, u, du, q_all, dq_all, ddq_all, body, alpha, up_g)
+        omega, accel, roll, pitch = _cab_ride(cab_model, cab_params, model, p, run, meta, warnings, rate_hz)
     where = f"{preset}, " if preset != "cab" else ""
     return Ride(
         t=t,

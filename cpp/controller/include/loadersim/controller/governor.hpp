@@ -1,4 +1,7 @@
 #pragma once
+
+#include <cstddef>
+#include <cstdint>
 // Reference governor: the limiter that keeps a reference inside stroke, velocity and acceleration limits.
 // One axis at a time, real-time safe (noexcept, no allocation). The supervisor applies it to the reference it
 // passes to the controller; the motion planner applies the same function, with its own limits, to the planned
@@ -39,6 +42,12 @@ struct GovernorLimits {
   double braking() const noexcept { return accel_at(v_max_mps); }
 };
 
+/// The governor's tracking law: damping ζ (well damped, 1.5 % overshoot on a step) and the default bandwidth, far
+/// above the planned reference's content (f_gr ≤ 20 Hz is filtered before it) and far below the sample rate for
+/// a stable discrete law (25 Hz at 2 kHz: ω·dt = 0.08).
+constexpr double kGovernorDamping = 0.9;
+constexpr double kGovernorBandwidthHz = 25.0;
+
 /// Second-order governor for one axis, one sample of dt. (s, v) is the last applied sample; (s_d, v_d, a_d) the
 /// input for the new one. It follows the input by a well-damped (ζ = 0.9) tracking law of `bandwidth_hz` on the
 /// error at the new sample, predicted from the last one (ŝ = s + v·dt, v̂ = v + a_d·dt),
@@ -49,7 +58,7 @@ struct GovernorLimits {
 /// Stability at the sample rate needs ω·dt well below 1 (25 Hz at 2 kHz: ω·dt = 0.08).
 inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, double a_d,
                   const GovernorLimits& lim, double dt, double a_prev = 0.0, double j_max = 0.0,
-                  double bandwidth_hz = 25.0) noexcept {
+                  double bandwidth_hz = kGovernorBandwidthHz) noexcept {
   int acted = 0;
   const double vmax = lim.v_max_mps, smin = lim.s_min_m, smax = lim.s_max_m;
   const double amax = lim.accel_at(v), abrake = lim.braking();
@@ -59,7 +68,7 @@ inline int govern(double& s, double& v, double& a_out, double s_d, double v_d, d
   // The error is taken at the sample being computed: on a settled track the output then equals the input at the
   // same sample (not the next one), and the hand-back test of track_reference can pass while the input moves.
   const double s_hat = s + v * dt, v_hat = v + a_d * dt;
-  double a = a_d + 2.0 * 0.9 * w * (v_d - v_hat) + w * w * (s_d - s_hat);
+  double a = a_d + 2.0 * kGovernorDamping * w * (v_d - v_hat) + w * w * (s_d - s_hat);
   if (a > amax) a = amax, acted |= kGovernedAcceleration;
   if (a < -amax) a = -amax, acted |= kGovernedAcceleration;
   if (j_max > 0) a = std::clamp(a, a_prev - j_max * dt, a_prev + j_max * dt);  // smooth starts of a park or ramp
@@ -118,6 +127,27 @@ inline int track_reference(TrackState& st, double s_d, double v_d, double a_d, c
   if (st.tracking && !consistent) acted |= kGovernedJump;
   st.tracking = inside && std::abs(st.s - s_d) < 1e-6 && std::abs(st.v - v_d) < 1e-4;
   return acted;
+}
+
+/// The pass-through governor over a whole sequence of one axis: n samples of the input s_d, v_d, a_d (strided by
+/// `stride` doubles, so an (n, 2) row-major array's column is one call) into s, v, a and the GovernorActed masks.
+/// The first-sample rule: the sequence starts on its first sample, passed through, when that sample is inside the
+/// limits; otherwise at rest on it (clamped into the stroke), governing. Real-time safe; the caller owns the
+/// buffers.
+inline void govern_sequence(int n, const double* s_d, const double* v_d, const double* a_d, int stride,
+                            const GovernorLimits& lim, double dt, double* s, double* v, double* a,
+                            std::int32_t* acted) noexcept {
+  if (n <= 0) return;
+  const int broken = limits_broken(s_d[0], v_d[0], a_d[0], lim);  // track_reference's own test
+  TrackState st = broken == 0 ? TrackState{s_d[0], v_d[0], a_d[0], true}
+                              : TrackState{std::clamp(s_d[0], lim.s_min_m, lim.s_max_m), 0.0, 0.0, false};
+  s[0] = st.s, v[0] = st.v, a[0] = st.a;
+  acted[0] = broken == 0 ? 0 : kGoverning | broken;
+  for (int k = 1; k < n; ++k) {
+    const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(stride) * k;
+    acted[j] = track_reference(st, s_d[j], v_d[j], a_d[j], lim, dt);
+    s[j] = st.s, v[j] = st.v, a[j] = st.a;
+  }
 }
 
 }  // namespace loadersim

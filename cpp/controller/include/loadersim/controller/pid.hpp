@@ -94,6 +94,21 @@ inline PidOutput pid_update(const PidGains& g, PidState& s, double r, double y, 
   return out;
 }
 
+/// pid_update over n samples r[k], y[k], ff[k] from a fresh state, the saturated output into u[k] and the
+/// unsaturated into v[k] (what the python-control model of this PID is checked against). Returns −1, or the
+/// first sample whose input was refused (non-finite), where it stops. Real-time safe; the caller owns the buffers.
+inline int pid_response(const PidGains& g, int n, const double* r, const double* y, const double* ff, double dt_s,
+                        double* u, double* v) noexcept {
+  PidState st;
+  for (int k = 0; k < n; ++k) {
+    const PidOutput o = pid_update(g, st, r[k], y[k], dt_s, ff[k]);
+    if (!o.ok) return k;
+    u[k] = o.u;
+    v[k] = o.v;
+  }
+  return -1;
+}
+
 /// Changes gains without a bump: the integral absorbs the change of the P and D terms so that the next
 /// update, at the last error and an unchanged measurement, returns the output the old gains would have:
 ///   I' = I + (Kp − Kp')·e + a·D − a'·D',   D' = D·Kd'/Kd,  a = τ/(τ + T), a' = τ'/(τ' + T).

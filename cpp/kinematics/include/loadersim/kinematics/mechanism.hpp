@@ -38,7 +38,9 @@ enum class Frame : std::uint8_t {
 };
 
 /// The constant model: validated parameters and the constants derived from them.
-/// Default-constructed, it holds the default geometry (MechanismParams::defaults()).
+/// Default-constructed, it holds the default geometry (MechanismParams::defaults()), validated once per process:
+/// the first default construction runs configure() on it, every later one copies that model (cheap: no
+/// validation, no lock, no allocation).
 class Mechanism {
  public:
   Mechanism();
@@ -165,6 +167,15 @@ Status forward_dynamics(const Mechanism& model, MechanismData& data, const Vecto
 /// kSingular where the 2x2 block cannot be inverted.
 Status inverse_velocity(const Mechanism& model, MechanismData& data, const Vector2& s, const Vector2& omega_xy,
                         Frame frame = Frame::kBase) noexcept;
+
+/// The lengths under prescribed platform rates: s(t) from s0 by (3.3), ṡ = A(s)⁻¹·(ω_x, ω_y), integrated by the
+/// classical RK4 over n samples of dt_s with the rates linear between samples. omega_xy, s_out and s_dot_out are
+/// (n, 2) row-major; s_dot_out[k] is (3.3) at s_out[k]. Returns kOk, or the first failing status (a singular
+/// pose) with the sample in *failed_at and the length it was at in *failed_s (both optional); rows from there on
+/// are left as they were. Real-time safe: no allocation.
+Status integrate_inverse_velocity(const Mechanism& model, MechanismData& data, const Vector2& s0, int n,
+                                  const double* omega_xy, double dt_s, Frame frame, double* s_out, double* s_dot_out,
+                                  int* failed_at = nullptr, Vector2* failed_s = nullptr) noexcept;
 
 /// Velocity Jacobian (3x2) of the platform point r_p (platform frame, m), base frame:
 /// v = J·ṡ with J = J_origin − [R·r_p]× J_omega. Needs `jacobians` (or a later call) done on `data`.

@@ -35,23 +35,23 @@ struct SimulationParams {
 
 /// Buffers for N samples; each pointer is row-major with the shape given, or null to skip that channel.
 struct SimulationLog {
-  double* s = nullptr;            // (N, 2) actual lengths, m
-  double* s_dot = nullptr;        // (N, 2), m/s
-  double* s_measured = nullptr;   // (N, 2) the length readings the controller works on (calibrated), m
-  double* force = nullptr;        // (N, 2) A1·p1 − A2·p2, N
-  double* force_demand = nullptr; // (N, 2), N
-  double* force_ff = nullptr;     // (N, 2) the controller's inverse-dynamics feed-forward k_id·F_id, N
-  double* valve = nullptr;        // (N, 2) commands applied, −1..1
-  double* pressure = nullptr;     // (N, 4) chamber pressures, Pa
-  double* pressure_measured = nullptr;         // (N, 4) what the chamber pressure transducers read, Pa
-  double* supply_pressure_measured = nullptr;  // (N) what the supply pressure transducer reads, Pa
-  double* supply_power = nullptr; // (N) W
-  double* supply_flow = nullptr;  // (N) drawn from the supply line, m³/s
-  double* roll = nullptr;         // (N) rad, forward problem of the actual s
-  double* pitch = nullptr;        // (N) rad
-  double* s_ref_applied = nullptr;  // (N, 2) the reference after the supervisor's limits, m
-  std::uint8_t* state = nullptr;  // (N) MotionState
-  std::uint32_t* faults = nullptr;  // (N) latched fault word
+  double* s_m = nullptr;                         // (N, 2) actual lengths, m
+  double* s_dot_mps = nullptr;                   // (N, 2), m/s
+  double* s_measured_m = nullptr;                // (N, 2) the length readings the controller works on (calibrated), m
+  double* force_n = nullptr;                     // (N, 2) A1·p1 − A2·p2, N
+  double* force_demand_n = nullptr;              // (N, 2), N
+  double* force_ff_n = nullptr;                  // (N, 2) the controller's inverse-dynamics feed-forward k_id·F_id, N
+  double* valve = nullptr;                       // (N, 2) commands applied, −1..1
+  double* pressure_pa = nullptr;                 // (N, 4) chamber pressures, Pa
+  double* pressure_measured_pa = nullptr;        // (N, 4) what the chamber pressure transducers read, Pa
+  double* supply_pressure_measured_pa = nullptr; // (N) what the supply pressure transducer reads, Pa
+  double* supply_power_w = nullptr;              // (N) W
+  double* supply_flow_m3ps = nullptr;            // (N) drawn from the supply line, m³/s
+  double* roll_rad = nullptr;                    // (N) rad, forward problem of the actual s
+  double* pitch_rad = nullptr;                   // (N) rad
+  double* s_ref_applied_m = nullptr;             // (N, 2) the reference after the supervisor's limits, m
+  std::uint8_t* state = nullptr;                 // (N) MotionState
+  std::uint32_t* faults = nullptr;               // (N) latched fault word
 };
 
 /// Commands and injected faults at given samples (−1: never), for tests and studies.
@@ -149,6 +149,23 @@ class Simulator {
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
                 const SimulationLog& log, int* failed_at, const Scenario& scenario = Scenario{},
                 SimulationSummary* summary = nullptr) noexcept;
+
+/// Buffers of an open-loop run, N samples; null skips a channel. Row k is the state after sample k's step.
+struct OpenLoopLog {
+  double* s_m = nullptr;                         // (N, 2) lengths, m
+  double* s_dot_mps = nullptr;                   // (N, 2) m/s
+  double* force_n = nullptr;                     // (N, 2) A1·p1 − A2·p2, N
+  double* pressure_pa = nullptr;                 // (N, 4) chamber pressures, Pa
+  double* supply_power_w = nullptr;              // (N) W
+  double* supply_flow_m3ps = nullptr;            // (N) m³/s
+};
+
+/// The true plant alone under n samples of valve commands (an (n, 2) array, −1..1), from rest at lengths s0, at
+/// the simulator's controller rate, sub-steps and integrator: what a valve-stepping test on the rig does without
+/// the controller. Returns kOk, or the first failing status (the pose s0 that cannot be held at rest: sample 0)
+/// with its sample in *failed_at; the rows from there on are NaN. Real-time-shaped after the rest state.
+Status simulate_open_loop(const Simulator& sim, int n, const double* valve, const Vector2& s0, const OpenLoopLog& log,
+                          int* failed_at) noexcept;
 
 /// A batch of closed-loop runs on one reference, kept as their summaries: run i is `systems[i]` (its truth,
 /// sensor offsets and noise seed are what usually differ). Each is configured (not real-time: this allocates) and

@@ -1,4 +1,6 @@
-// Exact first and second derivatives along a path, by the chain rule (forward-mode Taylor arithmetic).
+// Exact first and second derivatives along a path, by the chain rule (forward-mode Taylor arithmetic): the
+// scalar of the test oracle (oracle.hpp), which runs the library's position chain (cpp/kinematics/src/chain.hpp)
+// on it.
 //
 // A Jet carries a quantity f evaluated along the actuator path s(t) = s + ṡ·t + ½·s̈·t² at t = 0:
 //   v  = f                     value
@@ -64,7 +66,6 @@ inline Jet sqrt(const Jet& a) noexcept {
   return chain(a, r, f1, -f1 / (2.0 * a.v));
 }
 
-inline double value(const Jet& a) noexcept { return a.v; }
-inline double value(double a) noexcept { return a; }
+inline double value(const Jet& a) noexcept { return a.v; }  // value(double) is chain.hpp's
 
 }  // namespace loadersim::detail

@@ -1,7 +1,8 @@
-// Reference implementation of the rate and dynamics analysis, by Taylor ("Jet") arithmetic through the
-// closed-form position chain: no hand-derived derivative appears in it. It is kept, as MuJoCo keeps its old
-// implementations, to check the fast analytic path (mechanism.hpp) in tests. About 3x slower; not for the
-// servo loop. Same contracts as the functions of the same name in mechanism.hpp.
+// Test oracle: a reference implementation of the rate and dynamics analysis, by Taylor ("Jet", jet.hpp)
+// arithmetic through the library's closed-form position chain: no hand-derived derivative appears in it. It is
+// kept, as MuJoCo keeps its old implementations, to check the fast analytic path (mechanism.hpp) in tests; it is
+// not library API. About 3x slower; not for the servo loop. Same contracts as the functions of the same name in
+// mechanism.hpp.
 #pragma once
 
 #include "loadersim/kinematics/mechanism.hpp"
