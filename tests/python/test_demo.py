@@ -108,3 +108,20 @@ def test_demo_selects_the_ride_preset(tmp_path):
     assert cab["max_abs_omega_x_radps"] != body["max_abs_omega_x_radps"]
     with pytest.raises(SystemExit):
         main([*base, "--ride-preset", "cabin", "--out", str(tmp_path / "x")])
+
+
+def test_the_commands_share_the_binarys_exit_codes(tmp_path, capsys):
+    # 2 bad input, 3 a file that cannot be read, 1 a run that stopped on a fault (README, "Exit codes")
+    from loadersim import cli
+
+    assert (cli.EXIT_OK, cli.EXIT_FAULT, cli.EXIT_BAD_INPUT, cli.EXIT_IO) == (0, 1, 2, 3)
+    assert main(["zero", "--overtravel-mm", "9", "--out", str(tmp_path / "z")]) == 2
+    assert "--overtravel-mm 9" in capsys.readouterr().err
+    missing = tmp_path / "no_such_log.csv"
+    assert main(["identify", str(missing), "--out", str(tmp_path / "i")]) == 3
+    assert str(missing) in capsys.readouterr().err
+    # a closed loop that stops on a fault: the zeroing sweep with a following-error bound it cannot keep
+    bad = tmp_path / "tight.toml"
+    bad.write_text("[supervisor]\nfollowing_error_m = 1e-6\n")
+    assert main(["zero", "--config", str(bad), "--out", str(tmp_path / "z2")]) == 1
+    assert "the zeroing sweep stopped" in capsys.readouterr().err
