@@ -115,7 +115,8 @@ inline int axis_index(int i) {
 }
 
 // A per-actuator pair std::array<T, 2> as a Python sequence of two that writes through: items are references
-// into the owner (kept alive), assignment copies in, and a list or tuple of two converts implicitly.
+// into the owner (kept alive), item assignment copies in. Members take a list or tuple of two through
+// pair_member's setter.
 template <class T>
 void bind_pair(py::module_& mod, const char* name) {
   using Pair = std::array<T, 2>;

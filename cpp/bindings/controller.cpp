@@ -47,10 +47,10 @@ void bind_pid(py::module_& mod) {
         const py::ssize_t n = r.shape(0);
         Array u(n), v(n);
         int bad = -1;
+        double *pu = u.mutable_data(), *pv = v.mutable_data();
         {
           py::gil_scoped_release release;
-          bad = pid_response(g, static_cast<int>(n), r.data(), y.data(), ff.data(), dt_s, u.mutable_data(),
-                             v.mutable_data());
+          bad = pid_response(g, static_cast<int>(n), r.data(), y.data(), ff.data(), dt_s, pu, pv);
         }
         if (bad >= 0) throw py::value_error("sample " + std::to_string(bad) + ": non-finite input refused");
         return py::make_tuple(u, v);
@@ -123,12 +123,14 @@ void bind_governor(py::module_& mod) {
                                   "acceleration envelope at v_max");
         Array s({n, py::ssize_t{2}}), v({n, py::ssize_t{2}}), a({n, py::ssize_t{2}});
         py::array_t<std::int32_t> acted({n, py::ssize_t{2}});
+        double *os = s.mutable_data(), *ov = v.mutable_data(), *oa = a.mutable_data();
+        std::int32_t* oc = acted.mutable_data();
         {
           py::gil_scoped_release release;
           for (int i = 0; i < 2; ++i)
             govern_sequence(static_cast<int>(n), ps + i, pv + i, pa + i, 2,
                             GovernorLimits{s_min(i), s_max(i), v_max(i), a_max(i), a_rest(i), a_drop(i)}, dt,
-                            s.mutable_data() + i, v.mutable_data() + i, a.mutable_data() + i, acted.mutable_data() + i);
+                            os + i, ov + i, oa + i, oc + i);
         }
         return py::make_tuple(s, v, a, acted);
       },

@@ -158,11 +158,11 @@ void bind_mechanism_rates(py::class_<Mechanism>& cls) {
             int bad = -1;
             Vector2 bad_s = s0;
             Status st;
+            double *ps = s.mutable_data(), *psd = sd.mutable_data();
             {
               py::gil_scoped_release release;
               MechanismData data;
-              st = integrate_inverse_velocity(m, data, s0, static_cast<int>(n), wp, dt, f, s.mutable_data(),
-                                              sd.mutable_data(), &bad, &bad_s);
+              st = integrate_inverse_velocity(m, data, s0, static_cast<int>(n), wp, dt, f, ps, psd, &bad, &bad_s);
             }
             if (st != Status::kOk) {
               std::ostringstream o;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -396,6 +397,22 @@ TEST(OpenLoop, ThePlantAloneRestsExtendsAndReportsAPoseItCannotHold) {
   for (int k = 0; k < n; ++k) valve[2 * k] = null_valve(0) + 0.05;
   ASSERT_EQ(simulate_open_loop(sim, n, valve.data(), Vector2(0.5, 0.5), log, &failed), Status::kOk);
   EXPECT_GT(s[2 * (n - 1)], 0.5 + 1e-3);  // extends
+  // a step that fails mid-run: the rows before it are kept, the rest are NaN
+  std::vector<double> sd(2 * n, 7.0), f(2 * n, 7.0), w(n, 7.0), q(n, 7.0);
+  log.s_dot_mps = sd.data(), log.force_n = f.data(), log.supply_power_w = w.data(), log.supply_flow_m3ps = q.data();
+  valve[2 * 600] = std::numeric_limits<double>::quiet_NaN();
+  EXPECT_EQ(simulate_open_loop(sim, n, valve.data(), Vector2(0.5, 0.5), log, &failed), Status::kNonFiniteInput);
+  EXPECT_EQ(failed, 600);
+  for (int k = 0; k < n; ++k) {
+    const bool after = k >= 600;
+    ASSERT_EQ(std::isnan(s[2 * k]), after) << k;
+    ASSERT_EQ(std::isnan(sd[2 * k + 1]), after) << k;
+    ASSERT_EQ(std::isnan(f[2 * k]), after) << k;
+    ASSERT_EQ(std::isnan(p[4 * k + 3]), after) << k;
+    ASSERT_EQ(std::isnan(w[k]), after) << k;
+    ASSERT_EQ(std::isnan(q[k]), after) << k;
+  }
+  valve[2 * 600] = null_valve(0) + 0.05;
   const Status bad = simulate_open_loop(sim, n, valve.data(), Vector2(0.05, 0.05), log, &failed);
   EXPECT_NE(bad, Status::kOk);
   EXPECT_EQ(failed, 0);

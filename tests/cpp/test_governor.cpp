@@ -133,6 +133,8 @@ TEST(Governor, ASequenceStartsOnItsFirstSampleOrAtRestClampedIntoTheStroke) {
                     a.data() + i, acted.data() + i);
   for (int k = 0; k < n; ++k) {
     ASSERT_EQ(s[2 * k], in_s[2 * k]) << k;  // axis 0: passed through, first sample included
+    ASSERT_EQ(v[2 * k], in_v[2 * k]) << k;
+    ASSERT_EQ(a[2 * k], in_a[2 * k]) << k;
     ASSERT_EQ(acted[2 * k], 0) << k;
   }
   EXPECT_EQ(s[1], 0.55);  // axis 1: at rest on the stroke limit,

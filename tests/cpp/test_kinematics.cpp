@@ -358,6 +358,13 @@ TEST(InverseVelocity, IntegratedLengthsTurnThePlatformAtThePrescribedRates) {
             Status::kOk);
   EXPECT_EQ(d.s_dot.x(), sd[2 * 700]);
   EXPECT_EQ(d.s_dot.y(), sd[2 * 700 + 1]);
+  // from a pose that cannot be assembled it stops at sample 0, naming where it was
+  Vector2 where(0, 0);
+  EXPECT_NE(integrate_inverse_velocity(m, d, Vector2(5.0, 5.0), n, w.data(), dt, Frame::kPlatform, s.data(),
+                                       sd.data(), &failed, &where),
+            Status::kOk);
+  EXPECT_EQ(failed, 0);
+  EXPECT_EQ(where, Vector2(5.0, 5.0));
 }
 
 }  // namespace

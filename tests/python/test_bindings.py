@@ -46,9 +46,19 @@ def test_the_pairs_write_through():
         cfg.controller.axis = [a0]
     with pytest.raises(TypeError, match="valve: needs a pair or a sequence of two ValveParams items"):
         cfg.hydraulics.valve = [1.0, 2.0]
-    # an item keeps its owner alive
-    item = loadersim.Config.default().controller.axis[1]
-    assert item.position.kp > 0
+    # an item keeps its owner alive, and only as long as it lives
+    import gc
+    import weakref
+
+    owner = _core.ControllerParams.defaults()
+    alive = weakref.ref(owner)
+    item = owner.axis[1]
+    del owner
+    gc.collect()
+    assert alive() is not None and item.position.kp > 0
+    del item
+    gc.collect()
+    assert alive() is None
 
 
 def test_eigen_members_refuse_in_place_writes():

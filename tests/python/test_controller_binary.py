@@ -359,14 +359,19 @@ def test_pip_install_puts_the_binary_on_the_venv_path(exe, root, tmp_path):
     """A fresh venv, the build requirements taken from this environment (a .pth file, no network), the package
     built without its Python module to save time: first without toml++ (it builds, without the binary), then with
     (the binary in the venv's bin/, found on its PATH). ≈ 1 min on 2 cores."""
+    import importlib.util
     import os
     import shutil
     import sys
     import sysconfig
     import venv
 
-    for build_requirement in ("scikit_build_core", "pybind11", "cmeel"):
-        pytest.importorskip(build_requirement)
+    missing = [r for r in ("scikit_build_core", "pybind11", "cmeel") if importlib.util.find_spec(r) is None]
+    if missing:  # under the test command the build requirements are installed: their absence fails
+        message = f"build requirements missing: {', '.join(missing)}"
+        if os.environ.get("LOADERSIM_REQUIRE_BUILT") == "1":
+            pytest.fail(message)
+        pytest.skip(message)
     env_dir = tmp_path / "venv"
     venv.create(env_dir, with_pip=True)
     bindir = env_dir / ("Scripts" if os.name == "nt" else "bin")

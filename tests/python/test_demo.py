@@ -111,14 +111,15 @@ def test_demo_selects_the_ride_preset(tmp_path):
 
 
 def test_the_commands_share_the_binarys_exit_codes(tmp_path, capsys):
-    # 2 bad input, 3 a file that cannot be read, 1 a run that stopped on a fault (README, "Exit codes")
+    # 2 bad input (a missing input file included), 1 a run that stopped on a fault (README, "Exit codes"); 3, a
+    # read or write that failed, needs a failing device (the binary's tests write to /dev/full)
     from loadersim import cli
 
     assert (cli.EXIT_OK, cli.EXIT_FAULT, cli.EXIT_BAD_INPUT, cli.EXIT_IO) == (0, 1, 2, 3)
     assert main(["zero", "--overtravel-mm", "9", "--out", str(tmp_path / "z")]) == 2
     assert "--overtravel-mm 9" in capsys.readouterr().err
     missing = tmp_path / "no_such_log.csv"
-    assert main(["identify", str(missing), "--out", str(tmp_path / "i")]) == 3
+    assert main(["identify", str(missing), "--out", str(tmp_path / "i")]) == 2
     assert str(missing) in capsys.readouterr().err
     # a closed loop that stops on a fault: the zeroing sweep with a following-error bound it cannot keep
     bad = tmp_path / "tight.toml"

@@ -95,6 +95,8 @@ def test_open_loop_valve_moves_the_platform(sim):
     assert out.ok and out.failed_at == -1
     assert out.s.shape == (t.size, 2) and np.all(np.isfinite(out.pressure))
     assert out.s[-1, 0] > out.s[0, 0] + 1e-3  # extends with the valve open to extend
+    with pytest.warns(DeprecationWarning, match=r"use \.s, not \['s'\]"):
+        assert out["s"] is out.s  # the old dict form, for one release
     # a pose the plant cannot hold at rest is reported in the result, every row NaN
     bad = sim.run_open_loop(t, u, s0=[0.05, 0.05])
     assert not bad.ok and bad.failed_at == 0 and np.all(np.isnan(bad.s))

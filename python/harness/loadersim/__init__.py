@@ -11,7 +11,7 @@ from .config import ConfigFileError
 from .mechanism import Mechanism, Pose
 from .planner import Plan, Reference, StudyResult, plan, study
 from .settings import Config, PlanSettings
-from .simulator import SimulationResult, Simulator
+from .simulator import OpenLoopResult, SimulationResult, Simulator
 
 
 def montecarlo(cfg, n, duration_s, *, seed=0, client=None, batch_size=None, workers=2, reference=None):
@@ -29,6 +29,7 @@ __all__ = [
     "ConfigFileError",
     "Mechanism",
     "MechanismParams",
+    "OpenLoopResult",
     "Plan",
     "PlanSettings",
     "Pose",

@@ -402,7 +402,7 @@ def build_parser() -> argparse.ArgumentParser:
         prog="loadersim",
         description="Motion planning, servo control and commissioning of the 2-DOF wheel-loader cab platform. "
         "Every command takes --help. Exit codes: 0 ok, 1 a run ended in a fault, 2 bad input (the message names the "
-        "file, line or field), 3 a file could not be read or written.",
+        "file, line or field; a missing input file included), 3 a read or a write failed.",
     )
     parser.add_argument("--version", action="version", version=f"loadersim {__version__}")
     sub = parser.add_subparsers(dest="command", required=True)
@@ -517,6 +517,9 @@ def main(argv: list[str] | None = None) -> int:
     except RuntimeError as e:  # the closed loop stopped (the supervisor's status says why)
         print(f"loadersim: error: {e}", file=sys.stderr)
         return EXIT_FAULT
+    except FileNotFoundError as e:  # an input that does not exist is bad input, as in the binary
+        print(f"loadersim: error: {e}", file=sys.stderr)
+        return EXIT_BAD_INPUT
     except OSError as e:  # a file that could not be read or written: its name is in the message
         print(f"loadersim: error: {e}", file=sys.stderr)
         return EXIT_IO

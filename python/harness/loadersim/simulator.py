@@ -130,6 +130,21 @@ class OpenLoopResult:
     def ok(self) -> bool:
         return self.status == "ok"
 
+    def __getitem__(self, key: str):
+        """Deprecated (one release): the dict `run_open_loop` returned before ("s", "force", "pressure",
+        "supply_power", "t"); use the attributes."""
+        import warnings
+
+        if key not in ("s", "force", "pressure", "supply_power", "t"):
+            raise KeyError(key)
+        warnings.warn(
+            f"run_open_loop() returns an OpenLoopResult: use .{key}, not [{key!r}] (the dict form goes in the next "
+            "release)",
+            DeprecationWarning,
+            stacklevel=2,
+        )
+        return getattr(self, key)
+
 
 class Simulator:
     """``Simulator(cfg)`` validates the whole configuration (errors name the field) and runs it: wraps the C++
@@ -198,8 +213,9 @@ class Simulator:
 
     def run_open_loop(self, t, valve, s0=None) -> OpenLoopResult:
         """The plant alone under valve commands (N, 2), starting at rest at s0 (default: the park lengths); the
-        C++ ``simulate_open_loop``. Like :meth:`run`, a failure is reported in the result (``status``,
-        ``failed_at``, its rows NaN from there on), not raised."""
+        C++ ``simulate_open_loop``. Like :meth:`run`, a failure of the plant is reported in the result
+        (``status``, ``failed_at``, its rows NaN from there on), not raised; bad input (shapes, non-finite commands)
+        raises ValueError."""
         t = self._check_time(t)
         u = np.ascontiguousarray(np.asarray(valve, dtype=float))
         if u.shape != (t.size, 2):
