@@ -20,13 +20,17 @@ double quantise(double v, double step) noexcept {
   return step * r;
 }
 
+// Rows [from, n) of a channel `width` numbers wide, NaN (a channel the caller did not ask for: nothing).
+void fill_nan(double* p, int width, int from, int n) noexcept {
+  if (p)
+    std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n,
+              std::numeric_limits<double>::quiet_NaN());
+}
+
 // Rows [from, n) of a run the plant could not go on with: the numeric channels NaN, the state and fault word as
 // they were when it stopped.
 void fill_stopped_rows(const SimulationLog& log, int from, int n, std::uint8_t state, std::uint32_t faults) noexcept {
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  auto fill = [&](double* p, int width) {
-    if (p) std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n, nan);
-  };
+  auto fill = [&](double* p, int width) { fill_nan(p, width, from, n); };
   for (double* p : {log.s_m, log.s_dot_mps, log.s_measured_m, log.force_n, log.force_demand_n, log.force_ff_n, log.valve,
                     log.s_ref_applied_m})
     fill(p, 2);
@@ -224,16 +228,12 @@ Status simulate_open_loop(const Simulator& sim, int n, const double* valve, cons
                           int* failed_at) noexcept {
   if (failed_at) *failed_at = -1;
   if (n <= 0) return Status::kOk;
-  constexpr double nan = std::numeric_limits<double>::quiet_NaN();
-  auto fill = [&](double* p, int width, int from) {
-    if (p) std::fill(p + static_cast<std::ptrdiff_t>(width) * from, p + static_cast<std::ptrdiff_t>(width) * n, nan);
-  };
   auto stop = [&](Status st, int k) {
     if (failed_at) *failed_at = k;
-    for (double* p : {log.s_m, log.s_dot_mps, log.force_n}) fill(p, 2, k);
-    fill(log.pressure_pa, 4, k);
-    fill(log.supply_power_w, 1, k);
-    fill(log.supply_flow_m3ps, 1, k);
+    for (double* p : {log.s_m, log.s_dot_mps, log.force_n}) fill_nan(p, 2, k, n);
+    fill_nan(log.pressure_pa, 4, k, n);
+    fill_nan(log.supply_power_w, 1, k, n);
+    fill_nan(log.supply_flow_m3ps, 1, k, n);
     return st;
   };
   const Plant& plant = sim.plant();

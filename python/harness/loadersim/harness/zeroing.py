@@ -176,11 +176,11 @@ class Zeroing:
         return [dict(r) for r in self.stops]
 
 
-def _force(cfg: Config, pressure_measured: np.ndarray, axis: int) -> np.ndarray:
-    cyl = cfg.hydraulics.cylinder[axis]
-    a_cap = math.pi / 4 * cyl.bore_m**2
-    a_rod = a_cap - math.pi / 4 * cyl.rod_m**2
-    return a_cap * pressure_measured[:, 2 * axis] - a_rod * pressure_measured[:, 2 * axis + 1]
+def _force(model, pressure_measured: np.ndarray, axis: int) -> np.ndarray:
+    """The measured hydraulic force A_cap·p_cap − A_rod·p_rod, with the areas of the controller's model (the C++
+    ServoModel: what the rig is described as), N."""
+    a = model.axis(axis)
+    return a.area_cap_m2 * pressure_measured[:, 2 * axis] - a.area_rod_m2 * pressure_measured[:, 2 * axis + 1]
 
 
 def estimate_zero(log, cfg: Config, sweep: Sweep, *, contact_force_n: float = 300.0) -> Zeroing:
@@ -211,13 +211,16 @@ def estimate_zero(log, cfg: Config, sweep: Sweep, *, contact_force_n: float = 30
         )
     if not (np.all(np.isfinite(r)) and np.all(np.isfinite(p))):
         raise ValueError("the log holds non-finite length or pressure readings: zeroing needs a clean run")
+    from ..sizing import servo_model
+
+    model = servo_model(cfg)
     win = max(round(0.02 / dt), 1)  # 20 ms: the measured force, averaged over the pressure noise
     stops, per_axis = [], {0: {}, 1: {}}
     for leg in sweep.legs:
         i, end, stop = leg["axis"], leg["end"], leg["stop_m"]
         toward = -1.0 if end == "min" else 1.0
         a, b = leg["creep_from"], leg["creep_to"]
-        force = _force(cfg, p, i)
+        force = _force(model, p, i)
         # contact: the hydraulic force leaves its creeping value towards the stop by more than `contact_force_n`
         # (its 20 ms mean: the pressure noise averaged out). The reading alone does not show it sharply: pressed
         # on by the loop's stiffness, the stop gives way at a fraction of the creep speed.
