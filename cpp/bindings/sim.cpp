@@ -1,6 +1,9 @@
 // Bindings of cpp/sim: the sensor and simulation parameters, the Simulator (closed loop, open loop) and batches.
 #include "common.hpp"
 
+#include <functional>
+
+#include "loadersim/config/schema.hpp"
 #include "loadersim/sim/simulator.hpp"
 
 namespace loadersim::bindings {
@@ -101,6 +104,23 @@ py::dict run_closed_loop(const Simulator& sim, const Array& s_ref, const Array& 
   return out;
 }
 
+// A choice key of [simulation] as a property: its strings and its check are the configuration table's.
+std::function<std::string(const SimulationParams&)> choice_get(const std::string& key) {
+  return [key](const SimulationParams& p) {
+    config::ConfigParams c;
+    c.system.simulation = p;
+    return config::find_field(key)->get(c).text;
+  };
+}
+std::function<void(SimulationParams&, const std::string&)> choice_set(const std::string& key) {
+  return [key](SimulationParams& p, const std::string& v) {
+    config::ConfigParams c;
+    c.system.simulation = p;
+    if (const ConfigError e = config::assign(c, key, config::Node::of_text(v))) throw py::value_error(e.what());
+    p = c.system.simulation;
+  };
+}
+
 void bind_params(py::module_& mod) {
   py::class_<SensorParams>(mod, "SensorParams")
       .def(py::init<>())
@@ -114,26 +134,8 @@ void bind_params(py::module_& mod) {
       .def(py::init<>())
       .def_readwrite("plant_substeps", &SimulationParams::plant_substeps)
       .def_readwrite("seed", &SimulationParams::seed)
-      .def_property(
-          "mechanism_update",
-          [](const SimulationParams& p) {
-            return std::string(p.mechanism_update == MechanismUpdate::kEveryStage ? "every_stage" : "every_step");
-          },
-          [](SimulationParams& p, const std::string& v) {
-            if (v == "every_stage") p.mechanism_update = MechanismUpdate::kEveryStage;
-            else if (v == "every_step") p.mechanism_update = MechanismUpdate::kEveryStep;
-            else throw py::value_error("simulation.mechanism_update: must be 'every_step' or 'every_stage', got '" + v + "'");
-          })
-      .def_property(
-          "integrator",
-          [](const SimulationParams& p) {
-            return std::string(p.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool");
-          },
-          [](SimulationParams& p, const std::string& v) {
-            if (v == "rk4") p.integrator = Integrator::kRk4;
-            else if (v == "rk3_exact_spool") p.integrator = Integrator::kRk3ExactSpool;
-            else throw py::value_error("simulation.integrator: must be 'rk3_exact_spool' or 'rk4', got '" + v + "'");
-          });
+      .def_property("mechanism_update", choice_get("simulation.mechanism_update"), choice_set("simulation.mechanism_update"))
+      .def_property("integrator", choice_get("simulation.integrator"), choice_set("simulation.integrator"));
 }
 
 void bind_simulator(py::module_& mod) {

@@ -6,7 +6,7 @@ if(NOT tomlplusplus_FOUND)
   return()
 endif()
 add_executable(loadersim-controller main.cpp config_file.cpp)
-target_link_libraries(loadersim-controller PRIVATE loadersim::sim tomlplusplus::tomlplusplus loadersim_warnings)
+target_link_libraries(loadersim-controller PRIVATE loadersim::config tomlplusplus::tomlplusplus loadersim_warnings)
 target_compile_definitions(loadersim-controller PRIVATE LOADERSIM_VERSION="${PROJECT_VERSION}")
 if(SKBUILD)
   # pip install: the wheel's scripts directory, which pip installs into the environment's bin/ (Scripts\ on

@@ -1,22 +1,18 @@
-// Reading a loadersim TOML file in C++ (toml++), for the controller binary. Same schema as the Python side
-// (python/harness/loadersim/config.py and settings.py; configs/default.toml shows every key). Not real-time.
+// Reading a loadersim TOML file in C++ for the controller binary: toml++ parses the file into a plain document
+// (loadersim/config/document.hpp), and the one configuration reader (loadersim/config/schema.hpp, which the
+// Python package uses too) checks and applies it. docs/configuration.md lists every key. Not real-time.
 #pragma once
 
 #include <map>
 #include <string>
 
-#include "loadersim/sim/simulator.hpp"
+#include "loadersim/config/document.hpp"
+#include "loadersim/config/schema.hpp"
 
 namespace loadersim::cli {
 
 struct FileConfig {
-  MechanismParams mechanism = MechanismParams::defaults();
-  HydraulicParams hydraulics;
-  PlantTruth truth;             // [truth]: how the simulated plant differs from the rig described above
-  SensorParams sensors;
-  ControllerParams controller = ControllerParams::defaults();
-  SupervisorParams supervisor;
-  SimulationParams simulation;
+  config::ConfigParams params;               // the file's values over the defaults
   std::map<std::string, std::string> where;  // dotted field → "file:line:column" where it is written
   std::string path;
 
@@ -24,16 +20,17 @@ struct FileConfig {
   std::string locate(const std::string& field) const;
 };
 
-/// Parses and checks the form of `path` (known keys, types, lengths). On error returns false and sets
-/// `error` to one line "file:line:column: field: message".
+/// Parses `path` with toml++ into a document whose nodes carry "file:line:column". On error returns false and sets
+/// `error` to one line "file:line:column: not valid TOML: …" (or "file: cannot read or parse: …").
+bool parse_toml(const std::string& path, config::Node& doc, std::string& error);
+
+/// Reads a configuration over the defaults. On error returns false and sets `error` to one line
+/// "file:line:column: field: message".
 bool read_config(const std::string& path, FileConfig& out, std::string& error);
 
 /// Overlays a gain file (only a [controller] section, same keys as in a configuration) on `cfg`, which
 /// read_config filled. Fields it sets are located in the gain file for later error messages.
 bool read_gains(const std::string& path, FileConfig& cfg, std::string& error);
-
-/// The file's parameters as one SystemParams (what Simulator::configure takes).
-SystemParams system_params(const FileConfig& cfg);
 
 /// Builds the simulator from the file's parameters (semantic checks in the C++ configure() calls): the
 /// controller's model from [mechanism] and [hydraulics], the plant from those scaled by [truth]. On error

@@ -65,134 +65,9 @@ int finish_stdout() {
   return stdout_ok(err) ? kExitOk : fail(err, kExitIo);
 }
 
-// ---- --print-config: the parsed configuration as JSON, keys as in the TOML file (and as Python's
-// Config.to_dict()), 17 digits so that doubles round-trip.
-
-void key(std::ostream& o, const char* k) { o << "\"" << k << "\": "; }
-
-void vec(std::ostream& o, const double* v, int n) {
-  o << "[";
-  for (int i = 0; i < n; ++i) o << (i ? ", " : "") << v[i];
-  o << "]";
-}
-
-void json_mechanism(std::ostream& o, const MechanismParams& m) {
-  o << "{";
-  key(o, "gravity_mps2");
-  o << m.gravity_mps2 << ", \"points\": {";
-  const char* names[] = {"A1", "B1", "A2", "A3", "B2", "B3", "C4", "A4"};
-  const Eigen::Vector3d* pts[] = {&m.A1, &m.B1, &m.A2, &m.A3, &m.B2, &m.B3, &m.C4, &m.A4};
-  for (int i = 0; i < 8; ++i) {
-    o << (i ? ", " : "");
-    key(o, names[i]);
-    vec(o, pts[i]->data(), 3);
-  }
-  o << "}, \"platform\": {";
-  key(o, "mass_kg");
-  o << m.platform_mass_kg << ", ";
-  key(o, "com_m");
-  vec(o, m.platform_com_m.data(), 3);
-  o << ", ";
-  key(o, "inertia_kgm2");
-  o << "[";
-  for (int r = 0; r < 3; ++r) {
-    const Eigen::Vector3d row = m.platform_inertia_kgm2.row(r).transpose();
-    o << (r ? ", " : "");
-    vec(o, row.data(), 3);
-  }
-  o << "]}, \"workspace\": {";
-  key(o, "roll_max_deg");
-  o << m.workspace_roll_max_rad * kDegPerRad << ", ";
-  key(o, "pitch_max_deg");
-  o << m.workspace_pitch_max_rad * kDegPerRad << "}, \"actuators\": {";
-  const double s1[2] = {m.end_stop_min_m(0), m.end_stop_max_m(0)}, s4[2] = {m.end_stop_min_m(1), m.end_stop_max_m(1)};
-  key(o, "s1_end_stops_m");
-  vec(o, s1, 2);
-  o << ", ";
-  key(o, "s4_end_stops_m");
-  vec(o, s4, 2);
-  o << "}}";
-}
-
-void json_hydraulics(std::ostream& o, const HydraulicParams& h) {
-  const SupplyParams& sp = h.supply;
-  o << "{\"supply\": {\"supply_pressure_pa\": " << sp.supply_pressure_pa << ", \"tank_pressure_pa\": "
-    << sp.tank_pressure_pa << ", \"relief_pressure_pa\": " << sp.relief_pressure_pa << ", \"relief_gain_m3ps_pa\": "
-    << sp.relief_gain_m3ps_pa << ", \"vapour_pressure_pa\": " << sp.vapour_pressure_pa << ", \"bulk_modulus_pa\": "
-    << sp.bulk_modulus_pa << "}";
-  for (int i = 0; i < 2; ++i) {
-    const ValveParams& v = h.valve[static_cast<std::size_t>(i)];
-    const CylinderParams& y = h.cylinder[static_cast<std::size_t>(i)];
-    o << ", \"actuator" << (i == 0 ? 1 : 4) << "\": {\"valve\": {\"rated_flow_m3ps\": " << v.rated_flow_m3ps
-      << ", \"rated_drop_pa\": " << v.rated_drop_pa << ", \"bandwidth_hz\": " << v.bandwidth_hz << ", \"damping\": "
-      << v.damping << ", \"lap\": " << v.lap << ", \"null_leakage_m3ps_pa\": " << v.null_leakage_m3ps_pa
-      << ", \"laminar_drop_pa\": " << v.laminar_drop_pa << "}, \"cylinder\": {\"bore_m\": " << y.bore_m
-      << ", \"rod_m\": " << y.rod_m << ", \"dead_volume_cap_m3\": " << y.dead_volume_cap_m3
-      << ", \"dead_volume_rod_m3\": " << y.dead_volume_rod_m3 << ", \"internal_leakage_m3ps_pa\": "
-      << y.internal_leakage_m3ps_pa << ", \"viscous_nspm\": " << y.viscous_nspm << ", \"coulomb_n\": " << y.coulomb_n
-      << ", \"static_n\": " << y.static_n << ", \"stribeck_velocity_mps\": " << y.stribeck_velocity_mps
-      << ", \"friction_smoothing_mps\": " << y.friction_smoothing_mps << ", \"end_stop_stiffness_npm\": "
-      << y.end_stop_stiffness_npm << ", \"end_stop_damping_nspm\": " << y.end_stop_damping_nspm
-      << ", \"cushion_length_m\": " << y.cushion_length_m << ", \"cushion_damping_nspm\": " << y.cushion_damping_nspm
-      << "}}";
-  }
-  o << "}";
-}
-
-void json_controller(std::ostream& o, const ControllerParams& k) {
-  o << "{\"rate_hz\": " << k.rate_hz << ", \"feedforward\": " << (k.feedforward ? "true" : "false")
-    << ", \"flow_feedforward\": " << (k.flow_feedforward ? "true" : "false") << ", \"id_feedforward\": "
-    << (k.id_feedforward ? "true" : "false") << ", \"force_limit_fraction\": " << k.force_limit_fraction
-    << ", \"min_valve_drop_pa\": " << k.min_valve_drop_pa;
-  for (int i = 0; i < 2; ++i) {
-    const AxisGains& a = k.axis[static_cast<std::size_t>(i)];
-    o << ", \"actuator" << (i == 0 ? 1 : 4) << "\": {\"kp\": " << a.position.kp << ", \"ki\": " << a.position.ki
-      << ", \"kd\": " << a.position.kd << ", \"tau_s\": " << a.position.tau_s << ", \"kt\": " << a.position.kt
-      << ", \"force_gain_per_n\": " << a.force_gain_per_n << ", \"flow_ff_gain\": " << a.flow_ff_gain
-      << ", \"id_ff_gain\": " << a.id_ff_gain << "}";
-  }
-  o << "}";
-}
-
-// [truth], [supervisor] (its commissioning keys), [sensors] (the zero) and [simulation].
-void json_rest(std::ostream& o, const cli::FileConfig& c) {
-  const PlantTruth& tr = c.truth;
-  o << "{\"payload\": " << tr.payload << ", \"bulk_modulus\": " << tr.bulk_modulus << ", \"valve_gain\": "
-    << tr.valve_gain << ", \"friction\": " << tr.friction << ", \"supply_pressure\": " << tr.supply_pressure
-    << ", \"valve_bandwidth\": " << tr.valve_bandwidth << ", ";
-  key(o, "displacement_offset_m");
-  vec(o, tr.displacement_offset_m.data(), 2);
-  const SupervisorParams& sv = c.supervisor;
-  o << "}, \"supervisor\": {\"end_stop_overtravel_m\": " << sv.end_stop_overtravel_m << ", ";
-  key(o, "soft_min_m");
-  vec(o, sv.soft_min_m.data(), 2);
-  o << ", ";
-  key(o, "soft_max_m");
-  vec(o, sv.soft_max_m.data(), 2);
-  o << "}, \"sensors\": {";
-  key(o, "displacement_offset_m");
-  vec(o, c.sensors.displacement_offset_m.data(), 2);
-  const SimulationParams& sim = c.simulation;
-  const bool every_stage = sim.mechanism_update == MechanismUpdate::kEveryStage;
-  o << "}, \"simulation\": {\"plant_substeps\": " << sim.plant_substeps << ", \"seed\": " << sim.seed
-    << ", \"mechanism_update\": \"" << (every_stage ? "every_stage" : "every_step") << "\", \"integrator\": \""
-    << (sim.integrator == Integrator::kRk4 ? "rk4" : "rk3_exact_spool") << "\"}";
-}
-
-void print_config(const cli::FileConfig& c) {
-  std::ostringstream o;
-  o.precision(17);
-  o << "{\"mechanism\": ";
-  json_mechanism(o, c.mechanism);
-  o << ", \"hydraulics\": ";
-  json_hydraulics(o, c.hydraulics);
-  o << ", \"controller\": ";
-  json_controller(o, c.controller);
-  o << ", \"truth\": ";
-  json_rest(o, c);
-  o << "}";
-  std::cout << o.str() << "\n";
-}
+// ---- --print-config: the parsed configuration as JSON, every key as in the TOML file (the same document as
+// Python's Config.to_dict(), written by the one configuration writer), 17 digits so that doubles round-trip.
+void print_config(const cli::FileConfig& c) { std::cout << config::to_json(config::write(c.params)) << "\n"; }
 
 int usage(std::ostream& os, int code) {
   os << "usage: loadersim-controller --config FILE [--gains FILE] --reference CSV --out CSV\n"
@@ -576,7 +451,7 @@ int main(int argc, char** argv) {
   if (!configure(args, cfg, &sim, err)) return fail(err, kExitBadInput);
   const Mechanism& mech = sim.controller().model().mechanism();
   Reference ref;
-  if (const int code = read_reference(args.reference, mech, cfg.supervisor.end_stop_overtravel_m, ref, err))
+  if (const int code = read_reference(args.reference, mech, cfg.params.system.supervisor.end_stop_overtravel_m, ref, err))
     return fail(err, code);
   Trajectory tr;
   if (!resample(ref, mech, sim.controller().dt_s(), args.reference, tr, err)) return fail(err, kExitBadInput);

@@ -88,7 +88,7 @@ BAD = [
         "lever rigid with rocker 2",
     ),
     ("missing point", "[mechanism.points]\nA1 = [-0.45, 0.0, -0.50]\n", 1, "mechanism.points.B1", "missing"),
-    ("negative mass", "[mechanism.platform]\nmass_kg = -1.0\n", 2, "mechanism.platform.mass_kg", "positive"),
+    ("negative mass", "[mechanism.platform]\nmass_kg = -1.0\n", 2, "mechanism.platform.mass_kg", "must be > 0 kg, got"),
     (
         "non-SPD inertia",
         "[mechanism.platform]\ninertia_kgm2 = [[45, 0, 0], [0, 40, 0], [0, 0, -35]]\n",
@@ -134,9 +134,15 @@ BAD = [
         "mechanism.workspace.roll_max_deg",
         "not reachable",
     ),
-    ("dotted key", "[mechanism]\nplatform.mass_kg = -1.0\n", 2, "mechanism.platform.mass_kg", "positive"),
-    ("inline table", "[mechanism]\nplatform = { mass_kg = 0.0 }\n", 2, "mechanism.platform.mass_kg", "positive"),
-    ("quoted key", '[mechanism.platform]\n"mass_kg" = 0.0\n', 2, "mechanism.platform.mass_kg", "positive"),
+    ("dotted key", "[mechanism]\nplatform.mass_kg = -1.0\n", 2, "mechanism.platform.mass_kg", "must be > 0 kg, got"),
+    (
+        "inline table",
+        "[mechanism]\nplatform = { mass_kg = 0.0 }\n",
+        2,
+        "mechanism.platform.mass_kg",
+        "must be > 0 kg, got",
+    ),
+    ("quoted key", '[mechanism.platform]\n"mass_kg" = 0.0\n', 2, "mechanism.platform.mass_kg", "must be > 0 kg, got"),
     (
         "rocker mass without centre",
         "[mechanism.rocker2]\nmass_kg = 50.0\n",

@@ -83,7 +83,7 @@ def test_each_bad_reference_ends_with_one_clear_line(exe, root, tmp_path, what, 
 @pytest.mark.parametrize(
     ("text", "where", "fragment"),
     [
-        ("[controller]\nrate_hz = 300.0\n", ":2:", "controller.rate_hz: must be at least 1000 Hz"),
+        ("[controller]\nrate_hz = 300.0\n", ":2:", "controller.rate_hz: must be in [1000, 20000] Hz, got 300"),
         ("[hydraulics.actuator1.cylinder]\nrod_m = 0.07\n", ":2:", "hydraulics.actuator1.cylinder.rod_m"),
         ("[mechanism.platform]\nmass_kg = -3.0\n", ":2:", "mechanism.platform.mass_kg"),
         ("[simulation]\nseeds = 3\n", ":2:", "simulation.seeds: unknown key"),
@@ -117,17 +117,8 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
         assert r.returncode == 0, r.stderr
         cpp = json.loads(r.stdout)
         py = loadersim.Config.from_toml(path).to_dict()
-        for section in ("hydraulics", "truth", "controller", "simulation"):
-            assert cpp[section] == py[section], section  # 17 digits: doubles round-trip exactly
-        for section, keys in (
-            ("supervisor", ("end_stop_overtravel_m", "soft_min_m", "soft_max_m")),
-            ("sensors", ("displacement_offset_m",)),
-        ):
-            assert cpp[section] == {k: py[section][k] for k in keys}, section
-        m_cpp, m_py = cpp["mechanism"], py["mechanism"]
-        for key in ("points", "platform", "actuators", "workspace"):
-            for k, v in m_py[key].items():
-                np.testing.assert_allclose(m_cpp[key][k], v, rtol=1e-14, atol=1e-15, err_msg=f"{key}.{k}")
+        # one writer, 17 digits: every section, every key, every double exactly
+        assert cpp == py
 
 
 def test_empty_reference_file(exe, root, tmp_path):

@@ -133,8 +133,8 @@ def test_round_trip_through_toml(tmp_path):
     [
         ("[hydraulics.actuator4.cylinder]\nrod_m = 0.06\n", ":2", "hydraulics.actuator4.cylinder.rod_m"),
         ("[controller]\nrate_hz = 500.0\n", ":2", "controller.rate_hz"),
-        ("[controller.actuator1]\nkp = -1.0\n", ":2", "controller.actuator1.kp: must be finite and >= 0"),
-        ('[sensors]\npressure_noise_pa = "high"\n', ":2", "sensors.pressure_noise_pa: expected a finite number"),
+        ("[controller.actuator1]\nkp = -1.0\n", ":2", "controller.actuator1.kp: must be >= 0 N/m, got -1"),
+        ('[sensors]\npressure_noise_pa = "high"\n', ":2", "sensors.pressure_noise_pa: expected a number"),
         ('[simulation]\nmechanism_update = "sometimes"\n', ":2", "mechanism_update: must be"),
         ("[supervisor]\nfollowing_error_m = 0.0\n", ":2", "supervisor.following_error_m"),
         ("[hydraulics.supply]\nsupply_presure_pa = 1.0\n", ":2", "unknown key"),

@@ -55,7 +55,7 @@ def test_a_payload_mismatch_changes_the_response_and_not_the_feed_forward():
         ({"payload": -1.0}, "truth.payload: must be in (0.2, 5], got -1"),
         ({"bulk_modulus": float("nan")}, "truth.bulk_modulus"),
         ({"supply_pressure": 1.2}, "truth.supply_pressure: must keep the true supply pressure"),
-        ({"valve_gain": "high"}, "truth.valve_gain: expected a finite number"),
+        ({"valve_gain": "high"}, 'truth.valve_gain: expected a number, got "high"'),
     ],
 )
 def test_with_truth_refuses_bad_keys_and_values(kwargs, fragment):

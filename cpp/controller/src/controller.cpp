@@ -40,8 +40,9 @@ Controller::Controller() {
 
 ConfigError Controller::configure(const ServoModel& model, const ControllerParams& p) {
   auto err = [](std::string f, std::string m) { return ConfigError{std::move(f), std::move(m)}; };
-  if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 1000.0))
-    return err("controller.rate_hz", "must be at least 1000 Hz (fixed-step servo loop)");
+  // [1000, 20000] Hz: below, the servo loop is too slow for the 8 Hz target; above, no I/O on a motion base keeps up.
+  if (!(std::isfinite(p.rate_hz) && p.rate_hz >= 1000.0 && p.rate_hz <= 20000.0))
+    return err("controller.rate_hz", "must be in [1000, 20000] Hz (fixed-step servo loop)");
   if (!(std::isfinite(p.force_limit_fraction) && p.force_limit_fraction > 0 && p.force_limit_fraction <= 1))
     return err("controller.force_limit_fraction", "must be in (0, 1]");
   if (!(std::isfinite(p.min_valve_drop_pa) && p.min_valve_drop_pa > 0))

@@ -40,11 +40,14 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
       return {"supervisor.soft_max_m" + f, "must lie " + where};
     if (!(p.soft_min_m(i) <= ws(i, 0))) return {"supervisor.soft_min_m" + f, "must enclose the workspace lengths"};
     if (!(p.soft_max_m(i) >= ws(i, 1))) return {"supervisor.soft_max_m" + f, "must enclose the workspace lengths"};
-    if (!(p.velocity_limit_mps(i) > 0)) return {"supervisor.velocity_limit_mps" + f, "must be positive"};
-    if (!(p.accel_limit_mps2(i) > 0)) return {"supervisor.accel_limit_mps2" + f, "must be positive"};
+    if (!(std::isfinite(p.velocity_limit_mps(i)) && p.velocity_limit_mps(i) > 0))
+      return {"supervisor.velocity_limit_mps" + f, "must be finite and positive"};
+    if (!(std::isfinite(p.accel_limit_mps2(i)) && p.accel_limit_mps2(i) > 0))
+      return {"supervisor.accel_limit_mps2" + f, "must be finite and positive"};
   }
   auto positive = [](double v) { return std::isfinite(v) && v > 0; };
-  if (!positive(p.park_accel_at_com_g)) return {"supervisor.park_accel_at_com_g", "must be positive"};
+  if (!(positive(p.park_accel_at_com_g) && p.park_accel_at_com_g <= 1.0))  // beyond 1 g a park is not gentle
+    return {"supervisor.park_accel_at_com_g", "must be in (0, 1] g"};
   if (!positive(p.park_velocity_mps)) return {"supervisor.park_velocity_mps", "must be positive"};
   if (!positive(p.park_jerk_mps3)) return {"supervisor.park_jerk_mps3", "must be positive"};
   if (!(std::isfinite(p.engage_pressure_time_s) && p.engage_pressure_time_s >= 0))
@@ -56,9 +59,11 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
   if (!(p.pressure_max_pa > p.pressure_limit_pa && p.pressure_max_pa > controller.model().supply_pressure_pa()))
     return {"supervisor.pressure_max_pa", "must be above the working limit and the supply pressure"};
   if (!positive(p.displacement_rate_max_mps)) return {"supervisor.displacement_rate_max_mps", "must be positive"};
-  if (p.stuck_samples < 2) return {"supervisor.stuck_samples", "must be at least 2"};
-  if (!(std::isfinite(p.overrun_budget_s) && p.overrun_budget_s >= 0))
-    return {"supervisor.overrun_budget_s", "must be >= 0 (0: one sample period)"};
+  // Upper bound: 20000 samples is 10 s at 2 kHz; a longer window leaves a frozen transducer undetected.
+  if (p.stuck_samples < 2 || p.stuck_samples > 20000) return {"supervisor.stuck_samples", "must be in [2, 20000]"};
+  // Upper bound: 10 ms is 20 samples at 2 kHz; a larger budget would let the loop stall unnoticed.
+  if (!(std::isfinite(p.overrun_budget_s) && p.overrun_budget_s >= 0 && p.overrun_budget_s <= 0.01))
+    return {"supervisor.overrun_budget_s", "must be in [0, 0.01] s (0: one sample period)"};
   if (!(std::isfinite(p.displacement_margin_m) && p.displacement_margin_m >= 0))
     return {"supervisor.displacement_margin_m", "must be >= 0"};
   if (!(std::isfinite(p.supply_min_pa) && p.supply_min_pa > 0)) return {"supervisor.supply_min_pa", "must be positive"};

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'govern_reference', 'pid_linear', 'pid_response', 'simulate_batch']
+__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'govern_reference', 'pid_linear', 'pid_response', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
 class RockerBodyParams:
     def __init__(self) -> None:
         ...
@@ -980,9 +980,163 @@ class Simulator:
         """
         The supervisor's parameters as validated (soft limits resolved from the workspace)
         """
+class ConfigFileError(ValueError):
+    pass
+class PlanParams:
+    """
+    C++ PlanParams (cpp/planner/params.hpp): the [plan] section
+    """
+    zero_phase: bool
+    def __init__(self) -> None:
+        ...
+    def validate(self) -> None:
+        """
+        Checks the ranges of the configuration table; raises ConfigFileError naming the key (plan.…).
+        """
+    @property
+    def accel_fraction(self) -> float:
+        ...
+    @accel_fraction.setter
+    def accel_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def drift_hz(self) -> float:
+        ...
+    @drift_hz.setter
+    def drift_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def f_gr_hz(self) -> float:
+        ...
+    @f_gr_hz.setter
+    def f_gr_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def filter_order(self) -> int:
+        ...
+    @filter_order.setter
+    def filter_order(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def force_fraction(self) -> float:
+        ...
+    @force_fraction.setter
+    def force_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def lead_in_s(self) -> float:
+        ...
+    @lead_in_s.setter
+    def lead_in_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def pitch_scale(self) -> float:
+        ...
+    @pitch_scale.setter
+    def pitch_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def roll_scale(self) -> float:
+        ...
+    @roll_scale.setter
+    def roll_scale(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def velocity_fraction(self) -> float:
+        ...
+    @velocity_fraction.setter
+    def velocity_fraction(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def washout_hz(self) -> float:
+        ...
+    @washout_hz.setter
+    def washout_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+class ConfigParams:
+    """
+    C++ config::ConfigParams (cpp/config/schema.hpp): every section of a configuration
+    """
+    controller: ControllerParams
+    hydraulics: HydraulicParams
+    mechanism: MechanismParams
+    plan: PlanParams
+    sensors: SensorParams
+    simulation: SimulationParams
+    supervisor: SupervisorParams
+    truth: PlantTruth
+    def __init__(self) -> None:
+        ...
+class ConfigField:
+    """
+    One key of the configuration table (C++ config::Field)
+    """
+    def __repr__(self) -> str:
+        ...
+    def get(self, params: ConfigParams) -> typing.Any:
+        ...
+    @property
+    def all_or_none(self) -> bool:
+        ...
+    @property
+    def choices(self) -> list[str]:
+        ...
+    @property
+    def default(self) -> typing.Any:
+        ...
+    @property
+    def doc(self) -> str:
+        ...
+    @property
+    def hi(self) -> float:
+        ...
+    @property
+    def hi_open(self) -> bool:
+        ...
+    @property
+    def key(self) -> str:
+        ...
+    @property
+    def lo(self) -> float:
+        ...
+    @property
+    def lo_open(self) -> bool:
+        ...
+    @property
+    def name(self) -> str:
+        ...
+    @property
+    def range(self) -> str:
+        ...
+    @property
+    def required_if_nonzero(self) -> str:
+        ...
+    @property
+    def size(self) -> int:
+        ...
+    @property
+    def table(self) -> str:
+        ...
+    @property
+    def type(self) -> str:
+        ...
+    @property
+    def unit(self) -> str:
+        ...
+    @property
+    def written_if(self) -> str:
+        ...
 def apply_truth(truth: PlantTruth, mechanism: MechanismParams, hydraulics: HydraulicParams) -> tuple[MechanismParams, HydraulicParams]:
     """
     The true plant's (MechanismParams, HydraulicParams): the nominal ones scaled by the truth's factors.
+    """
+def config_fields() -> list[ConfigField]:
+    """
+    The configuration table, in document order (C++ config::config_fields()).
+    """
+def config_markdown() -> str:
+    """
+    docs/configuration.md, generated from the table.
     """
 def govern_reference(s_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], s_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], v_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], a_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], dt_s: typing.SupportsFloat | typing.SupportsIndex, a_rest: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ..., a_drop: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """
@@ -994,8 +1148,20 @@ def pid_response(gains: PidGains, r: typing.Annotated[numpy.typing.ArrayLike, nu
     """
     C++ pid_response: pid_update over r[k], y[k], ff[k] from a fresh state; returns (u, v), the saturated and unsaturated outputs.
     """
+def read_config(doc: dict, params: ConfigParams, sections: collections.abc.Sequence[str] = [], sections_message: str = '') -> None:
+    """
+    Applies a parsed document over `params` (C++ config::read): absent keys keep their values; a bad key or value raises ConfigFileError "field: message". `sections` limits the top-level tables allowed.
+    """
 def simulate_batch(mechanism: MechanismParams, hydraulics: HydraulicParams, controller: ControllerParams, supervisor: SupervisorParams, simulation: SimulationParams, truths: collections.abc.Sequence[PlantTruth], sensors: collections.abc.Sequence[SensorParams], seeds: collections.abc.Sequence[typing.SupportsInt | typing.SupportsIndex], s_ref: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s_ref_dot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s_ref_ddot: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
     """
     A batch of closed-loop runs on one reference (n, 2) each, run i with truths[i], sensors[i] and noise seed seeds[i], kept as their reduced figures (C++ simulate_batch; the GIL is released for the whole batch). Returns a dict of arrays, one row per run.
+    """
+def validate_config(params: ConfigParams, prefix: str = '') -> None:
+    """
+    The ranges of the table checked on `params` (keys starting with `prefix`); raises ConfigFileError.
+    """
+def write_config(params: ConfigParams) -> typing.Any:
+    """
+    The complete document for `params` as a dict (C++ config::write).
     """
 __version__: str = '0.1.0'
