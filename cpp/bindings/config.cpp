@@ -35,7 +35,7 @@ Node to_node(const py::handle& obj, const std::string& path, int depth) {
     try {
       return Node::of_integer(v.cast<std::int64_t>());
     } catch (const py::cast_error&) {
-      throw ConfigFileError(path + ": integer out of range, got " + py::str(v).cast<std::string>().substr(0, 40));
+      return Node::other("an integer beyond 64 bits");  // no TOML file can hold it either
     }
   }
   if (py::isinstance<py::float_>(v)) return Node::of(v.cast<double>());
@@ -57,7 +57,10 @@ Node to_node(const py::handle& obj, const std::string& path, int depth) {
     for (auto item : v) a.items.push_back(to_node(item, path + "[" + std::to_string(i++) + "]", depth + 1));
     return a;
   }
-  throw ConfigFileError(path + ": unsupported value " + py::repr(v).cast<std::string>().substr(0, 60));
+  static const py::object datetime = py::module_::import("datetime");
+  if (py::isinstance(v, datetime.attr("date")) || py::isinstance(v, datetime.attr("time")))
+    return Node::other("a date or time");  // as the binary says of a TOML date
+  return Node::other(py::repr(v).cast<std::string>().substr(0, 60));
 }
 
 py::object to_python(const Node& n) {
@@ -66,6 +69,7 @@ py::object to_python(const Node& n) {
     case Node::Type::kInteger: return py::int_(n.integer);
     case Node::Type::kReal: return py::float_(n.real);
     case Node::Type::kString: return py::str(n.text);
+    case Node::Type::kOther: return py::none();
     case Node::Type::kArray: {
       py::list l;
       for (const Node& x : n.items) l.append(to_python(x));
@@ -111,7 +115,14 @@ void bind_config(py::module_& mod) {
   py::register_exception<ConfigFileError>(mod, "ConfigFileError", PyExc_ValueError);
 
   py::class_<PlanParams>(mod, "PlanParams", "C++ PlanParams (cpp/planner/params.hpp): the [plan] section")
-      .def(py::init<>())
+      .def(py::init([](const py::kwargs& kw) {  // PlanParams(f_gr_hz=6.0, ...): each key checked by the table
+             ConfigParams c;
+             for (auto item : kw) {
+               const std::string key = "plan." + item.first.cast<std::string>();
+               raise(config::assign(c, key, to_node(item.second, key, 0)));
+             }
+             return c.plan;
+           }))
       .def_readwrite("f_gr_hz", &PlanParams::f_gr_hz)
       .def_readwrite("filter_order", &PlanParams::filter_order)
       .def_readwrite("zero_phase", &PlanParams::zero_phase)
@@ -123,6 +134,7 @@ void bind_config(py::module_& mod) {
       .def_readwrite("accel_fraction", &PlanParams::accel_fraction)
       .def_readwrite("force_fraction", &PlanParams::force_fraction)
       .def_readwrite("lead_in_s", &PlanParams::lead_in_s)
+      .def("__copy__", [](const PlanParams& p) { return p; })
       .def(
           "validate", [](const PlanParams& p) { raise(config::validate(p)); },
           "Checks the ranges of the configuration table; raises ConfigFileError naming the key (plan.…).");

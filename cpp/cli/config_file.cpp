@@ -13,7 +13,7 @@ std::string at(const std::string& path, const toml::node& n) {
   return o.str();
 }
 
-// toml++'s tree as a plain document; dates and times (which no key takes) become strings naming their type.
+// toml++'s tree as a plain document; dates and times, which no key takes, become nodes the reader refuses.
 config::Node convert(const std::string& path, const toml::node& n) {
   config::Node out;
   if (const toml::table* t = n.as_table()) {
@@ -34,7 +34,7 @@ config::Node convert(const std::string& path, const toml::node& n) {
   } else if (n.is_string()) {
     out = config::Node::of_text(n.value<std::string>().value_or(""));
   } else {
-    out = config::Node::of_text("<a date or time>");
+    out = config::Node::other("a date or time");
   }
   out.where = at(path, n);
   return out;

@@ -5,6 +5,7 @@
 
 #include "alloc_guard.hpp"
 #include "loadersim/kinematics/mechanism.hpp"
+#include "loadersim/planner/planner.hpp"
 #include "test_helpers.hpp"
 
 namespace loadersim::test {
@@ -62,6 +63,41 @@ TEST(Allocation, HotCallsWithEveryMovingPartDoNotAllocate) {
   Mechanism model;
   ASSERT_TRUE(model.configure(p).ok());
   EXPECT_EQ(allocations_in_hot_calls(model), 0u);
+}
+
+}  // namespace
+}  // namespace loadersim::test
+
+namespace loadersim::test {
+namespace {
+
+TEST(Allocation, ThePlannersStepDoesNotAllocate) {
+  // plan_step, the live chain's per-sample call, 10,000 times on a moving cue (filters, RK4, forward, washout,
+  // clamp, inverse, governor), plus the refused non-finite cue
+  const ServoModel model;
+  const Supervisor sup;
+  std::array<GovernorLimits, 2> lim{};
+  ASSERT_TRUE(planner_limits(model, sup.params(), PlanParams{}, lim).ok());
+  Planner planner;
+  ASSERT_TRUE(planner.configure(model.mechanism(), PlanParams{}, 2000.0, lim).ok());
+  PlannerData data;
+  reset(planner, data);
+  Vector2 acc = Vector2::Zero();
+  std::size_t allocations = 0;
+  {
+    AllocationCounter counter;
+    for (int k = 0; k < 10000; ++k) {
+      const double t = 5e-4 * k;
+      Status st = plan_step(planner, data, Vector2(0.05 * std::sin(4.0 * t), -0.04 * std::cos(7.0 * t)));
+      acc += data.s + data.s_dot;
+      if (k % 1000 == 0) st = plan_step(planner, data, Vector2(std::nan(""), 0.0));
+      (void)st;
+    }
+    allocations = counter.count();
+  }
+  EXPECT_TRUE(acc.allFinite());
+  EXPECT_EQ(data.counters.samples, 10000);
+  EXPECT_EQ(allocations, 0u);
 }
 
 }  // namespace

@@ -138,6 +138,36 @@ TEST(ConfigTable, RangesAgreeWithTheConfigureChecks) {
   EXPECT_GT(checked, 80);
 }
 
+TEST(ConfigTable, AClosedBoundIsAcceptedByConfigureToo) {
+  // the other side of the agreement: a value on a closed bound is not refused by configure naming that key (a
+  // table bound looser than configure's would fail here)
+  const double inf = std::numeric_limits<double>::infinity();
+  int checked = 0;
+  for (const Field& f : config_fields()) {
+    if (starts_with(f.key, "plan.") || !f.range.bounded()) continue;
+    if (f.type != FieldType::kReal && f.type != FieldType::kReals && f.type != FieldType::kInteger) continue;
+    if (f.key == "simulation.seed") continue;
+    std::vector<double> on;
+    if (f.range.lo > -inf && !f.range.lo_open) on.push_back(f.range.lo);
+    if (f.range.hi < inf && !f.range.hi_open) on.push_back(f.range.hi);
+    for (const double x : on) {
+      ConfigParams p;
+      Node v = f.get(p);
+      Node& n = f.type == FieldType::kReals ? v.items[0] : v;
+      if (f.type == FieldType::kInteger) n.integer = static_cast<std::int64_t>(x);
+      else n.real = x;
+      ASSERT_TRUE(read(doc_with(f.key, v), p).ok()) << f.key;
+      if (f.name() == "static_n")  // the one cross-field pair with a bound on a bound: static ≥ Coulomb, so both
+        for (CylinderParams& c : p.system.hydraulics.cylinder) c.coulomb_n = std::min(c.coulomb_n, c.static_n);
+      Simulator sim;
+      const ConfigError e = sim.configure(p.system);
+      EXPECT_FALSE(starts_with(e.field, f.key)) << f.key << " = " << x << ": configure refused it: " << e.what();
+      ++checked;
+    }
+  }
+  EXPECT_GT(checked, 30);
+}
+
 TEST(ConfigReader, FormErrorsNameTheFieldTheValueAndWhere) {
   auto error_of = [](const std::string& key, const Node& v, std::string* where = nullptr) {
     ConfigParams p;
@@ -149,13 +179,13 @@ TEST(ConfigReader, FormErrorsNameTheFieldTheValueAndWhere) {
   EXPECT_EQ(error_of("sensors.pressure_noise_pa", text, &where), "sensors.pressure_noise_pa: expected a number, got \"high\"");
   EXPECT_EQ(where, "f.toml:3:7");
   EXPECT_EQ(error_of("sensors.pressure_noise_pa", Node::of(std::nan(""))), "sensors.pressure_noise_pa: must be finite, got nan");
-  EXPECT_EQ(error_of("controller.rate_hz", Node::of(300)), "controller.rate_hz: must be in [1000, 20000] Hz, got 300");
+  EXPECT_EQ(error_of("controller.rate_hz", Node::of(300)), "controller.rate_hz: must be in [1000, 20000] Hz, got 300.0");
   EXPECT_EQ(error_of("sensors.displacement_offset_m", Node::of(1.0)),
-            "sensors.displacement_offset_m: expected a list of 2 numbers, got 1");
+            "sensors.displacement_offset_m: expected a list of 2 numbers, got 1.0");
   Node pair = Node::array();
   pair.items = {Node::of(0.1), Node::of(0.2)};
   EXPECT_EQ(error_of("truth.displacement_offset_m", pair), "truth.displacement_offset_m[0]: must be in [-0.05, 0.05] m, got 0.1");
-  EXPECT_EQ(error_of("supervisor.stuck_samples", Node::of(3.0)), "supervisor.stuck_samples: expected an integer, got 3");
+  EXPECT_EQ(error_of("supervisor.stuck_samples", Node::of(3.0)), "supervisor.stuck_samples: expected an integer, got 3.0");
   EXPECT_EQ(error_of("supervisor.stuck_samples", Node::of_integer(1000000000)),
             "supervisor.stuck_samples: must be in [2, 20000], got 1000000000");
   EXPECT_EQ(error_of("controller.feedforward", Node::of_integer(1)), "controller.feedforward: expected true or false, got 1");
@@ -163,6 +193,36 @@ TEST(ConfigReader, FormErrorsNameTheFieldTheValueAndWhere) {
             "simulation.integrator: must be 'rk3_exact_spool' or 'rk4', got \"euler\"");
   EXPECT_EQ(error_of("supervisor.stuck_sample", Node::of_integer(3)).substr(0, 48), "supervisor.stuck_sample: unknown key (known: sof");
   EXPECT_EQ(error_of("plan.velocity_fraction", Node::of(1.5)), "plan.velocity_fraction: must be in (0, 1], got 1.5");
+  // the value as written, to the last digit; integers compared exactly
+  EXPECT_EQ(error_of("controller.rate_hz", Node::of(20000.0001)),
+            "controller.rate_hz: must be in [1000, 20000] Hz, got 20000.0001");
+  EXPECT_EQ(error_of("simulation.seed", Node::of_integer(9007199254740993)),
+            "simulation.seed: must be in [0, 9007199254740992], got 9007199254740993");
+  EXPECT_EQ(error_of("controller.rate_hz", Node::other("a date or time")),
+            "controller.rate_hz: expected a number, got a date or time");
+}
+
+TEST(ConfigReader, AKeyWithADotInsideIsNotATable) {
+  // TOML's quoted "a.b" is one key, not a path: refused, never applied
+  ConfigParams p;
+  Node doc = Node::table();
+  doc.child("mechanism").keys.push_back("platform.mass_kg");
+  doc.child("mechanism").items.push_back(Node::of(-5.0));
+  const ConfigError e = read(doc, p);
+  EXPECT_EQ(e.field, "mechanism.platform.mass_kg");
+  EXPECT_EQ(e.message.substr(0, 22), "unknown key (known: gr");
+  Node top = Node::table();
+  top.keys.push_back("controller.rate_hz");
+  top.items.push_back(Node::of(3000.0));
+  EXPECT_EQ(read(top, p).message.substr(0, 15), "unknown section");
+  EXPECT_EQ(p.system.controller.rate_hz, 2000.0);
+}
+
+TEST(ConfigReader, AnEmptyPointsTableIsRefused) {
+  ConfigParams p;
+  Node doc = Node::table();
+  doc.child("mechanism").child("points");
+  EXPECT_EQ(read(doc, p).field, "mechanism.points.A1");
 }
 
 TEST(ConfigReader, TablesSectionsAndTheTableRules) {
@@ -174,7 +234,7 @@ TEST(ConfigReader, TablesSectionsAndTheTableRules) {
   Node not_table = Node::table();
   not_table.keys.push_back("controller");
   not_table.items.push_back(Node::of(1.0));
-  EXPECT_EQ(read(not_table, p).what(), "controller: expected a table, got 1");
+  EXPECT_EQ(read(not_table, p).what(), "controller: expected a table, got 1.0");
   // a gain file: [controller] only
   ReadOptions gains{{"controller"}, "a gain file holds only the [controller] section"};
   EXPECT_EQ(read(doc_with("plan.f_gr_hz", Node::of(4.0)), p, gains).what(),
@@ -215,7 +275,7 @@ TEST(ConfigTable, ValidateChecksParametersSetFromCode) {
   PlanParams plan;
   EXPECT_TRUE(validate(plan).ok());
   plan.drift_hz = 1.0;
-  EXPECT_EQ(validate(plan).what(), "plan.drift_hz: must be in (0, 1) Hz, got 1");
+  EXPECT_EQ(validate(plan).what(), "plan.drift_hz: must be in (0, 1) Hz, got 1.0");
   ConfigParams p;
   p.system.supervisor.velocity_limit_mps(1) = std::numeric_limits<double>::infinity();
   EXPECT_EQ(validate(p).field, "supervisor.velocity_limit_mps[1]");

@@ -61,6 +61,10 @@ BAD = [
     "[hydraulics.actuator4]\npump = 1\n",
     "[controller.actuator1]\nkp = true\n",
     "[cab]\nx = 1\n",
+    '[mechanism]\n"platform.mass_kg" = -5\n',  # one quoted key, not a path
+    "[mechanism.points]\n",  # a points table gives all eight or is absent
+    "[controller]\nrate_hz = 1999-01-01\n",
+    "\n[mechanism]\npoints.A1 = [1, 2, 3]\n",  # a dotted key: the table is located on its line
 ]
 
 
@@ -80,7 +84,9 @@ def test_the_binary_and_python_refuse_a_bad_file_with_the_same_field_and_message
 
 
 def test_the_python_reader_refuses_what_a_dict_can_hold_and_a_file_cannot():
-    with pytest.raises(ConfigFileError, match=r"^supervisor.stuck_samples: integer out of range, got 1000000000000"):
+    with pytest.raises(
+        ConfigFileError, match=r"^supervisor.stuck_samples: expected an integer, got an integer beyond 64"
+    ):
         loadersim.Config.from_dict({"supervisor": {"stuck_samples": 10**30}})
     deep: list = [1.0]
     for _ in range(40):
@@ -89,7 +95,7 @@ def test_the_python_reader_refuses_what_a_dict_can_hold_and_a_file_cannot():
         loadersim.Config.from_dict({"sensors": {"pressure_offset_pa": deep}})
     with pytest.raises(ConfigFileError, match=r"^controller: keys must be strings, got 1"):
         loadersim.Config.from_dict({"controller": {1: 2.0}})
-    with pytest.raises(ConfigFileError, match=r"^controller.rate_hz: unsupported value None"):
+    with pytest.raises(ConfigFileError, match=r"^controller.rate_hz: expected a number, got None"):
         loadersim.Config.from_dict({"controller": {"rate_hz": None}})
     with pytest.raises(ConfigFileError, match=r"^sensors.pressure_noise_pa: must be finite, got nan"):
         loadersim.Config.from_dict({"sensors": {"pressure_noise_pa": float("nan")}})
@@ -104,6 +110,11 @@ def test_numpy_values_are_read_as_numbers():
 
 
 def test_parameters_set_from_code_are_checked_by_the_same_table():
+    assert loadersim.PlanSettings(f_gr_hz=6.0, filter_order=4).filter_order == 4
+    with pytest.raises(ConfigFileError, match=r"^plan.fgr: unknown key"):
+        loadersim.PlanSettings(fgr=6.0)
+    with pytest.raises(ConfigFileError, match=r"^plan.filter_order: must be in \[1, 8\], got 9"):
+        loadersim.PlanSettings(filter_order=9)
     plan = loadersim.PlanSettings()
     plan.velocity_fraction = 1.5
     with pytest.raises(ConfigFileError, match=r"^plan.velocity_fraction: must be in \(0, 1\], got 1.5$"):

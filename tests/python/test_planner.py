@@ -162,8 +162,13 @@ def test_limits_are_respected_and_every_limiting_event_is_counted(ride):
     sos = signal.butter(1, cfg.plan.washout_hz, "highpass", fs=p.rate_hz, output="sos")
     expected = int(np.count_nonzero(np.abs(2.0 * signal.sosfilt(sos, asked)) > roll_max))
     assert ev["workspace_roll_samples"] == expected > 0
-    # every sample where the request breaks a limit is one the governor acted on, and counted
-    v_req = np.gradient(ref.s_requested, p.dt_s, axis=0, edge_order=2)
+
+    # every sample where the request breaks a limit is one the governor acted on, and counted; the request's
+    # rates are the planner's backward differences (causal: what the live chain can know)
+    def backward(x):
+        return np.vstack([np.zeros((1, 2)), np.diff(x, axis=0) / p.dt_s])
+
+    v_req = backward(ref.s_requested)
     for i in range(2):
         too_fast = np.abs(v_req[:, i]) > vmax[i]
         assert np.all(ref.acted[too_fast, i] != 0)
@@ -173,7 +178,7 @@ def test_limits_are_respected_and_every_limiting_event_is_counted(ride):
         assert ev["limited_samples"][i] >= np.count_nonzero(differs) > 0
     # the reference's forces are those of the limited motion: its dynamic part is smaller than the request's
     mech = loadersim.Mechanism.default()
-    a_req = np.gradient(v_req, p.dt_s, axis=0, edge_order=2)
+    a_req = backward(v_req)
     static = mech.inverse_dynamics(ref.s, 0 * ref.s, 0 * ref.s)
     dynamic_ref = ref.force - static
     dynamic_req = mech.inverse_dynamics(ref.s_requested, v_req, a_req) - mech.inverse_dynamics(
@@ -330,3 +335,81 @@ def test_the_acceleration_envelope_is_the_capability_formula_at_every_speed(mech
         np.testing.assert_allclose((a_rest - a_drop * v**2) * m_row + f_static, f * cap, rtol=1e-9)
     # it matters: at 0.72 m/s the bound is about a third of its value at rest
     assert np.all(a_drop > 0) and np.all(a_rest > 2 * (a_rest - a_drop * 0.72**2))
+
+
+# ---- the C++ planner (cpp/planner), the chain the live controller runs ---------------------------------------
+def _chain(planned):
+    """The C++ planner run directly on the plan's own rates: what plan() used for its reference."""
+    import copy
+
+    from loadersim.planner import _LIMIT_KEYS
+
+    cfg = loadersim.Config.default()
+    settings = copy.copy(cfg.plan)
+    settings.f_gr_hz = planned.f_gr_hz or 0.0
+    p = _core.Planner()
+    lim = {k: list(v) for k, v in planned.reference.limits.items() if k in _LIMIT_KEYS}
+    p.configure(loadersim.Mechanism.default()._model, settings, planned.rate_hz, lim)
+    return p.run(np.ascontiguousarray(planned.omega_loader))
+
+
+def test_the_cpp_chain_filters_and_integrates_as_scipy_and_the_paper_layer_do(planned):
+    # two formulations: scipy's butter/sosfilt and integrate_inverse_velocity over whole arrays (the paper layer),
+    # and the C++ planner's own Butterworth designs and RK4 steps, one sample at a time
+    out = _chain(planned)
+    np.testing.assert_allclose(out["omega_filtered"], planned.omega_filtered, rtol=0, atol=1e-12)
+    assert np.max(np.abs(out["s_paper"] - planned.s)) <= 1e-12
+    np.testing.assert_allclose(out["roll_paper_rad"], planned.roll, rtol=0, atol=1e-12)
+    assert np.ptp(planned.s[:, 0]) > 0.01  # and the ride moved the platform
+
+
+def test_the_reference_is_washout_clamp_inverse_and_the_governor_of_the_paper_layer(planned, mech):
+    # the reference layer written out in numpy and scipy, against plan()'s reference (the C++ chain)
+    from scipy import signal
+
+    settings = planned.settings
+    sos = signal.butter(1, settings.washout_hz, "highpass", fs=planned.rate_hz, output="sos")
+    roll_max, pitch_max = mech.workspace
+    r = np.clip(settings.roll_scale * signal.sosfilt(sos, planned.roll), -roll_max, roll_max)
+    p = np.clip(settings.pitch_scale * signal.sosfilt(sos, planned.pitch), -pitch_max, pitch_max)
+    s_d = mech.inverse(r, p)
+    v_d = np.vstack([np.zeros((1, 2)), np.diff(s_d, axis=0) * planned.rate_hz])
+    a_d = np.vstack([np.zeros((1, 2)), np.diff(v_d, axis=0) * planned.rate_hz])
+    lim = planned.reference.limits
+    s, v, a, acted = _core.govern_reference(
+        s_d, v_d, a_d, lim["s_min_m"], lim["s_max_m"], lim["v_max_mps"], lim["a_max_mps2"], planned.dt_s,
+        lim["a_rest_mps2"], lim["a_drop_mps2_per_mps2"],
+    )  # fmt: skip
+    ref = planned.reference
+    assert np.max(np.abs(ref.s_requested - s_d)) <= 1e-12
+    assert np.max(np.abs(ref.s - s)) <= 1e-12
+    assert np.max(np.abs(ref.s_dot - v)) <= 1e-9  # a difference of lengths 1e-12 apart, over dt
+    assert np.max(np.abs(ref.s_ddot - a)) <= 1e-5  # ... and over dt again
+    np.testing.assert_array_equal(ref.acted, acted)
+
+
+def test_the_planners_limits_are_the_envelope_formula_written_out(mech):
+    # planner_limits (C++) against the formula in numpy on the Python faces of the same objects
+    from loadersim.planner import governor_limits
+    from loadersim.simulator import Simulator
+    from loadersim.sizing import servo_model
+
+    cfg = loadersim.Config.default()
+    lim = governor_limits(cfg)
+    model, sup = servo_model(cfg), Simulator(cfg)._core.supervisor_params
+    roll_max, pitch_max = mech.workspace
+    r, p = np.meshgrid(np.linspace(-roll_max, roll_max, 5), np.linspace(-pitch_max, pitch_max, 5))
+    s = mech.inverse(r.ravel(), p.ravel())
+    f_static = np.max(np.abs(mech.inverse_dynamics(s, 0 * s, 0 * s)), axis=0)
+    M = np.abs(mech.mass_matrix(s))
+    ff = cfg.plan.force_fraction
+    for i in range(2):
+        ax = model.axis(i)
+        f0 = min(ax.stall_push_n, ax.stall_pull_n)
+        c = ax.stall_push_n - float(model.force_capability_n(i, np.ones(1), np.ones(1))[0])
+        m_row = float(np.max(M[:, i, 0] + M[:, i, 1]))
+        assert lim["a_rest_mps2"][i] == pytest.approx((ff * f0 - f_static[i]) / m_row, rel=1e-12)
+        assert lim["a_drop_mps2_per_mps2"][i] == pytest.approx(ff * c / m_row, rel=1e-12)
+        ws = mech.workspace_lengths()
+        assert lim["s_min_m"][i] == max(ws[i, 0], sup.soft_min_m[i])
+        assert lim["v_max_mps"][i] == pytest.approx(cfg.plan.velocity_fraction * sup.velocity_limit_mps[i], rel=1e-15)

@@ -1,6 +1,7 @@
 // The reader and writer of a configuration document, driven by the table of schema.cpp; the document's JSON and
 // the table's Markdown. Not real-time.
 #include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <iomanip>
 #include <sstream>
@@ -25,11 +26,25 @@ Node& Node::child(const std::string& key) {
 
 namespace {
 
-std::string num(double v, int digits = 6) {
+// The shortest text that reads back to the same double ("20000.0001", "1e-06", "9007199254740992").
+std::string num(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string num(double v, int digits) {
   std::ostringstream o;
   o.precision(digits);
   o << v;
   return o.str();
+}
+
+// A real as a value: the shortest text, with ".0" kept on whole numbers so that 3.0 does not read as an integer.
+std::string real_text(double v) {
+  std::string t = num(v);
+  if (std::isfinite(v) && t.find_first_of(".eE") == std::string::npos) t += ".0";
+  return t;
 }
 
 std::string quoted(const std::string& s) {
@@ -56,8 +71,9 @@ std::string describe(const Node& n) {
   switch (n.type) {
     case Node::Type::kBoolean: return n.boolean ? "true" : "false";
     case Node::Type::kInteger: return std::to_string(n.integer);
-    case Node::Type::kReal: return num(n.real);
+    case Node::Type::kReal: return real_text(n.real);
     case Node::Type::kString: return quoted(n.text.size() > 40 ? n.text.substr(0, 40) + "..." : n.text);
+    case Node::Type::kOther: return n.text;
     case Node::Type::kArray: {
       if (n.items.size() > 4) return "[" + std::to_string(n.items.size()) + " items]";
       std::string s = "[";
@@ -75,6 +91,7 @@ std::string to_json(const Node& n) {
     case Node::Type::kInteger: return std::to_string(n.integer);
     case Node::Type::kReal: return std::isfinite(n.real) ? num(n.real, 17) : "null";
     case Node::Type::kString: return quoted(n.text);
+    case Node::Type::kOther: return "null";
     case Node::Type::kArray: {
       std::string s = "[";
       for (std::size_t i = 0; i < n.items.size(); ++i) s += (i ? ", " : "") + to_json(n.items[i]);
@@ -151,7 +168,7 @@ struct Reader {
     const double x = v.number();
     if (!std::isfinite(x)) return fail(v, tw, name, "must be finite, got " + describe(v));
     if (!f.range.contains(x))
-      return fail(v, tw, name, "must be " + f.range.text() + (f.unit.empty() ? "" : " " + f.unit) + ", got " + num(x));
+      return fail(v, tw, name, "must be " + f.range.text() + (f.unit.empty() ? "" : " " + f.unit) + ", got " + describe(v));
     return {};
   }
 
@@ -193,7 +210,8 @@ struct Reader {
       }
       case FieldType::kInteger:
         if (v.type != Node::Type::kInteger) return fail(v, tw, f.key, "expected an integer, got " + describe(v));
-        if (!f.range.contains(static_cast<double>(v.integer)))
+        // exactly, in integers (the bounds are whole numbers no larger than 2^53)
+        if (v.integer < static_cast<std::int64_t>(f.range.lo) || v.integer > static_cast<std::int64_t>(f.range.hi))
           return fail(v, tw, f.key, "must be " + f.range.text() + ", got " + std::to_string(v.integer));
         return {};
       case FieldType::kBoolean:
@@ -215,6 +233,9 @@ struct Reader {
     for (std::size_t i = 0; i < t.keys.size(); ++i) {  // every key known, every table a table
       const std::string key = join_key(prefix, t.keys[i]);
       const Node& v = t.items[i];
+      if (t.keys[i].find('.') != std::string::npos || t.keys[i].empty())  // a quoted "a.b" is one key: no such key
+        return fail(v, tw, key, std::string(prefix.empty() ? "unknown section" : "unknown key") + " (known: " +
+                                    joined(children(prefix), ", ") + ")");
       if (prefix.empty() && !options.sections.empty() &&
           std::find(options.sections.begin(), options.sections.end(), key) == options.sections.end())
         return fail(v, tw, key, options.sections_message.empty() ? "not allowed here" : options.sections_message);
@@ -241,7 +262,7 @@ struct Reader {
                     "required when " + f.name() + " is given (no default fits this body)");
       f.set(params, value);
     }
-    if (!given.empty() && given.size() != together.size())
+    if (given.size() != together.size())  // present, so it gives them all (an empty table gives none of them)
       for (const std::string& name : together)
         if (!t.find(name))
           return fail(t, tw, join_key(prefix, name),

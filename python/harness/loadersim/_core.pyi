@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'govern_reference', 'pid_linear', 'pid_response', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
+__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Planner', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'govern_reference', 'pid_linear', 'pid_response', 'planner_limits', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
 class RockerBodyParams:
     def __init__(self) -> None:
         ...
@@ -987,7 +987,9 @@ class PlanParams:
     C++ PlanParams (cpp/planner/params.hpp): the [plan] section
     """
     zero_phase: bool
-    def __init__(self) -> None:
+    def __copy__(self) -> PlanParams:
+        ...
+    def __init__(self, **kwargs) -> None:
         ...
     def validate(self) -> None:
         """
@@ -1126,6 +1128,24 @@ class ConfigField:
     @property
     def written_if(self) -> str:
         ...
+class Planner:
+    """
+    C++ Planner (cpp/planner/planner.hpp): the causal planning chain
+    """
+    def __init__(self) -> None:
+        ...
+    def configure(self, mechanism: Mechanism, plan: PlanParams, rate_hz: typing.SupportsFloat | typing.SupportsIndex, limits: dict) -> None:
+        ...
+    def run(self, omega: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> dict:
+        """
+        plan_sequence from rest over the loader's rates omega (N, 2), rad/s: every output as (N, 2) arrays (acted int32; roll_paper_rad, pitch_paper_rad (N,)) and the counters. Raises ValueError naming the sample where a kinematic problem fails.
+        """
+    @property
+    def dt_s(self) -> float:
+        ...
+    @property
+    def limits(self) -> dict:
+        ...
 def apply_truth(truth: PlantTruth, mechanism: MechanismParams, hydraulics: HydraulicParams) -> tuple[MechanismParams, HydraulicParams]:
     """
     The true plant's (MechanismParams, HydraulicParams): the nominal ones scaled by the truth's factors.
@@ -1147,6 +1167,10 @@ def pid_linear(gains: PidGains, dt_s: typing.SupportsFloat | typing.SupportsInde
 def pid_response(gains: PidGains, r: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], y: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], dt_s: typing.SupportsFloat | typing.SupportsIndex, ff: typing.Annotated[numpy.typing.ArrayLike, numpy.float64]) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64]]:
     """
     C++ pid_response: pid_update over r[k], y[k], ff[k] from a fresh state; returns (u, v), the saturated and unsaturated outputs.
+    """
+def planner_limits(simulator: Simulator, plan: PlanParams, grid: typing.SupportsInt | typing.SupportsIndex = 5) -> dict:
+    """
+    C++ planner_limits (cpp/planner/planner.hpp) from the simulator's controller model and configured supervisor: s_min_m, s_max_m, v_max_mps, a_max_mps2, a_rest_mps2, a_drop_mps2_per_mps2 (2 each).
     """
 def read_config(doc: dict, params: ConfigParams, sections: collections.abc.Sequence[str] = [], sections_message: str = '') -> None:
     """

@@ -65,7 +65,9 @@ def _field_lines(text: str) -> dict[str, int]:
             lines.setdefault(table, n)
         elif m := _KEY.match(line):
             key = f"{table}.{_dotted(m.group(1))}" if table else _dotted(m.group(1))
-            lines.setdefault(key, n)
+            parts = key.split(".")
+            for i in range(1, len(parts) + 1):  # a dotted key writes its tables on this line too
+                lines.setdefault(".".join(parts[:i]), n)
             rest = line[m.end() :]
             if rest.lstrip().startswith("{"):
                 for k in _INLINE.findall(rest):

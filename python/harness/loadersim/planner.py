@@ -10,14 +10,18 @@ The paper's kinematic layer (what its study uses):
      integrated to s by RK4 in C++ (``integrate_inverse_velocity``, cpp/kinematics);
   5. from it ω_z (3.2), the velocity of O_k (3.4), the drive forces F1, F4 (3.6–3.7) and powers N_i = F_i·ṡ_i.
 
-The reference the controller gets:
-  6. roll and pitch of that motion through a washout (first-order high-pass at ``washout_hz``: a sustained tilt
+The reference the controller gets: the C++ planner's causal chain (cpp/planner/planner.hpp, ``_core.Planner``),
+the same code the live controller runs on its UDP cues, fed the ride's rates on the plan's time base:
+  6. steps 2–4 again, causal and sample by sample (the same Butterworth designs, the same RK4 steps);
+  7. roll and pitch of that motion through a washout (first-order high-pass at ``washout_hz``: a sustained tilt
      returns to the middle), scaled about the middle, clamped to the workspace box (counted);
-  7. the inverse position problem, then the supervisor's own pass-through governor (cpp/controller/governor.hpp)
-     with the planner's limits — the workspace lengths, and ``velocity_fraction``/``accel_fraction`` of the
-     supervisor's velocity and acceleration limits, so that the supervisor, 2 mm further out and 11 % higher,
-     has nothing left to do. Every sample a limit acts on is counted per actuator and limit;
-  8. its forces and powers, what the hardware must deliver.
+  8. the inverse position problem, ṡ and s̈ by backward differences, then the supervisor's own pass-through
+     governor (cpp/controller/governor.hpp) with the planner's limits (C++ ``planner_limits``) — the workspace
+     lengths, ``velocity_fraction``/``accel_fraction`` of the supervisor's velocity and acceleration limits, so
+     that the supervisor, 2 mm further out and 11 % higher, has nothing left to do, and the hydraulic envelope.
+     Every sample a limit acts on is counted per actuator and limit;
+  9. its forces and powers, what the hardware must deliver.
+``zero_phase`` applies to the paper's layer only (an offline study); the reference is always causal.
 
 The plan starts with ``lead_in_s`` at rest in the middle (t < 0), so that the filters, the integration and the
 servo start from rest; figures are taken over t ≥ 0.
@@ -114,116 +118,70 @@ def _gradient(x: np.ndarray, dt: float) -> np.ndarray:
     return np.gradient(x, dt, axis=0, edge_order=2)
 
 
-def force_accel_envelope(cfg: Config, mech: Mechanism, force_fraction: float, grid: int = 5):
+def force_accel_envelope(
+    cfg: Config, mech: Mechanism | None = None, force_fraction: float | None = None, grid: int = 5
+):
     """The acceleration each actuator can give the platform anywhere in the workspace box at velocity v, with
-    `force_fraction` of its force capability: a(v) = a_rest − a_drop·v², m/s². Returns (a_rest (2,), a_drop (2,)).
+    `force_fraction` of its force capability (default: the configuration's): a(v) = a_rest − a_drop·v², m/s².
+    Returns (a_rest (2,), a_drop (2,)). The C++ planner_limits (cpp/planner/planner.hpp) computes it, on the
+    controller's model of the rig: the capability at speed is F_0 − C·v² (both lands of the valve fully open),
+    the static force that holds the pose is taken off, and what is left divided by the largest row sum of the
+    actuator-space mass matrix, worst case over a grid × grid of poses. (`mech` is kept for callers; the model's
+    mechanism is the configuration's.)"""
+    lim = _limits(cfg, force_fraction, grid)
+    return np.asarray(lim["a_rest_mps2"]), np.asarray(lim["a_drop_mps2_per_mps2"])
 
-    The capability at speed (sizing.capability, both lands of the valve fully open) is F_0 − C·v² for pushing
-    while extending and for pulling while retracting alike, with C = (A1³ + A2³)/Kv² and F_0 the smaller of
-    A1·p_s − A2·p_t and A2·p_s − A1·p_t; the static force that holds the pose, max|F_static|, is taken off, and
-    what is left divided by max(|M_ii| + |M_ij|), the row sum of the actuator-space mass matrix covering the other
-    actuator accelerating as hard. Worst case over a grid × grid of poses."""
-    from .sizing import servo_model
 
-    model = servo_model(cfg)
-    roll_max, pitch_max = mech.workspace
-    r, p = np.meshgrid(np.linspace(-roll_max, roll_max, grid), np.linspace(-pitch_max, pitch_max, grid))
-    s = mech.inverse(r.ravel(), p.ravel())
-    zero = np.zeros_like(s)
-    f_static = np.max(np.abs(mech.inverse_dynamics(s, zero, zero)), axis=0)
-    M = np.abs(mech.mass_matrix(s))
-    a_rest, a_drop = np.empty(2), np.empty(2)
-    for i in range(2):
-        ax = model.axis(i)
-        f0 = min(ax.stall_push_n, ax.stall_pull_n)
-        # the capability's loss at 1 m/s is C itself (it falls as C·v², C = (A1³ + A2³)/Kv²)
-        c = ax.stall_push_n - float(model.force_capability_n(i, np.ones(1), np.ones(1))[0])
-        m_row = float(np.max(M[:, i, 0] + M[:, i, 1]))
-        a_rest[i] = (force_fraction * f0 - f_static[i]) / m_row
-        a_drop[i] = force_fraction * c / m_row
-    return a_rest, a_drop
+def _limits(cfg: Config, force_fraction: float | None = None, grid: int = 5) -> dict:
+    import copy
+
+    from .simulator import Simulator
+
+    settings = copy.copy(cfg.plan)
+    if force_fraction is not None:
+        settings.force_fraction = float(force_fraction)
+    return _core.planner_limits(Simulator(cfg)._core, settings, grid)
 
 
 def governor_limits(cfg: Config, mech: Mechanism | None = None) -> dict:
     """The planner's limits for `cfg` (docs/planning.md, step 9): stroke window, velocity, and the acceleration
-    bound with its velocity envelope, per actuator. `plan` computes them unless given (`study` does it once)."""
-    from .simulator import Simulator
-
-    settings = cfg.plan
-    mech = Mechanism(cfg.mechanism, source=cfg.source) if mech is None else mech
-    sup = Simulator(cfg)._core.supervisor_params
-    ws = mech.workspace_lengths()
-    v_max = settings.velocity_fraction * np.asarray(sup.velocity_limit_mps)
-    a_sup = settings.accel_fraction * np.asarray(sup.accel_limit_mps2)
-    a_rest, a_drop = force_accel_envelope(cfg, mech, settings.force_fraction)
-    a_force = a_rest - a_drop * v_max**2  # the envelope's lowest value, at the velocity limit
-    if np.any(a_force <= 0):
-        raise ValueError(
-            f"plan.force_fraction = {settings.force_fraction}: no force is left to accelerate the platform "
-            f"(the static load takes it all); raise it or check the hydraulics"
-        )
-    return {
-        "s_min_m": np.maximum(ws[:, 0], np.asarray(sup.soft_min_m)),
-        "s_max_m": np.minimum(ws[:, 1], np.asarray(sup.soft_max_m)),
-        "v_max_mps": v_max,
-        "a_max_mps2": a_sup,  # |a| ≤ min(a_max, a_rest − a_drop·v²): the supervisor's share and the hydraulics'
-        "a_rest_mps2": a_rest,
-        "a_drop_mps2_per_mps2": a_drop,
-        "a_force_at_v_max_mps2": a_force,
-    }
+    bound with its velocity envelope, per actuator, from the C++ planner_limits (the live controller computes the
+    same). `plan` computes them unless given (`study` does it once); `mech` is kept for callers."""
+    lim = {k: np.asarray(v) for k, v in _limits(cfg).items()}
+    lim["a_force_at_v_max_mps2"] = lim["a_rest_mps2"] - lim["a_drop_mps2_per_mps2"] * lim["v_max_mps"] ** 2
+    return lim
 
 
-def _reference(
-    mech: Mechanism,
-    lim: dict,
-    settings: PlanSettings,
-    roll: np.ndarray,
-    pitch: np.ndarray,
-    dt: float,
-    attitude: bool = True,
-) -> Reference:
-    """The limited reference from the paper layer's roll and pitch; `attitude` False leaves its own roll and pitch
-    (the forward problem of the governed lengths) out, as the study does, which does not use them."""
-    from scipy import signal
+def _reference(pre: _Prepared, f_gr_hz: float | None, attitude: bool = True) -> Reference:
+    """The limited reference: the C++ planner's causal chain (cpp/planner, what the live controller runs) fed the
+    ride's rates on the plan's time base. `attitude` False leaves its own roll and pitch (the forward problem of
+    the governed lengths) out, as the study does, which does not use them."""
+    import copy
 
-    events: dict = {}
-    r, p = roll.copy(), pitch.copy()
-    if settings.washout_hz > 0:
-        sos = signal.butter(1, settings.washout_hz, "highpass", fs=1.0 / dt, output="sos")
-        r, p = _filter(sos, r, settings.zero_phase), _filter(sos, p, settings.zero_phase)
-    r, p = settings.roll_scale * r, settings.pitch_scale * p
-    roll_max, pitch_max = mech.workspace
-    events["workspace_roll_samples"] = int(np.count_nonzero(np.abs(r) > roll_max))
-    events["workspace_pitch_samples"] = int(np.count_nonzero(np.abs(p) > pitch_max))
-    events["workspace_clamp_max_deg"] = [  # how far beyond the box the clamped samples were
-        float(np.degrees(max(np.max(np.abs(r)) - roll_max, 0.0))),
-        float(np.degrees(max(np.max(np.abs(p)) - pitch_max, 0.0))),
-    ]
-    r, p = np.clip(r, -roll_max, roll_max), np.clip(p, -pitch_max, pitch_max)
-    s_d = mech.inverse(r, p)
-    v_d = _gradient(s_d, dt)
-    a_d = _gradient(v_d, dt)
-    s, v, a, acted = _core.govern_reference(
-        s_d,
-        v_d,
-        a_d,
-        lim["s_min_m"],
-        lim["s_max_m"],
-        lim["v_max_mps"],
-        lim["a_max_mps2"],
-        dt,
-        lim["a_rest_mps2"],
-        lim["a_drop_mps2_per_mps2"],
+    settings = copy.copy(pre.cfg.plan)
+    settings.f_gr_hz = 0.0 if f_gr_hz is None else float(f_gr_hz)
+    planner = _core.Planner()
+    planner.configure(
+        pre.mech._model, settings, pre.rate, {k: list(v) for k, v in pre.limits.items() if k in _LIMIT_KEYS}
     )
-    for bit, name in ((1, "position"), (2, "velocity"), (4, "acceleration"), (8, "jump")):
-        events[f"{name}_samples"] = [int(np.count_nonzero(acted[:, i] & bit)) for i in range(2)]
+    out = planner.run(np.ascontiguousarray(pre.w_loader))
+    c = out["counters"]
+    s, v, a, acted = out["s"], out["s_dot"], out["s_ddot"], out["acted"]
+    events = {
+        "workspace_roll_samples": int(c["workspace_roll_samples"]),
+        "workspace_pitch_samples": int(c["workspace_pitch_samples"]),
+        "workspace_clamp_max_deg": [float(np.degrees(x)) for x in c["workspace_clamp_max_rad"]],
+    }
+    for name in ("position", "velocity", "acceleration", "jump"):
+        events[f"{name}_samples"] = [int(x) for x in c[f"{name}_samples"]]
     # every sample the governor set rather than passed through: at a limit, or catching up after one
-    events["limited_samples"] = [int(np.count_nonzero(acted[:, i])) for i in range(2)]
-    events["samples"] = int(s.shape[0])
+    events["limited_samples"] = [int(x) for x in c["limited_samples"]]
+    events["samples"] = int(c["samples"])
     # the governor's share: applied vs asked (the workspace clamp's share is workspace_clamp_max_deg)
-    events["max_deviation_m"] = np.max(np.abs(s - s_d), axis=0).tolist()
+    events["max_deviation_m"] = [float(x) for x in c["max_deviation_m"]]
     events["washout_hz"] = settings.washout_hz
     events["scale"] = [settings.roll_scale, settings.pitch_scale]
+    mech = pre.mech
     force = mech.inverse_dynamics(s, v, a)
     pose = mech.forward(s) if attitude else None
     return Reference(
@@ -231,14 +189,17 @@ def _reference(
         s_dot=v,
         s_ddot=a,
         force=force,
-        s_requested=s_d,
+        s_requested=out["s_requested"],
         power=force * v,
         roll=pose.roll if attitude else None,
         pitch=pose.pitch if attitude else None,
         acted=acted,
-        limits={k: np.asarray(v).tolist() for k, v in lim.items()},
+        limits={k: np.asarray(v).tolist() for k, v in pre.limits.items()},
         events=events,
     )
+
+
+_LIMIT_KEYS = ("s_min_m", "s_max_m", "v_max_mps", "a_max_mps2", "a_rest_mps2", "a_drop_mps2_per_mps2")
 
 
 @dataclass
@@ -344,7 +305,7 @@ def _plan(pre: _Prepared, f_gr_hz: float | None, source: str) -> Plan:
     J = mech.angular_jacobian(s, "platform")
     omega_z = np.einsum("nj,nj->n", J[:, 2, :], s_dot)
     v_ok = np.einsum("nij,nj->ni", mech.point_jacobian(s, mech.com), s_dot)
-    ref = _reference(mech, pre.limits, settings, pose.roll, pose.pitch, pre.dt)
+    ref = _reference(pre, f_gr_hz)
     ends = mech.end_stops
     roll_max, pitch_max = mech.workspace
     notes = {
@@ -476,11 +437,11 @@ def study(
     nan_layer = {"pearson": [[np.nan] * 2] * 2, "pearson_loader": [[np.nan] * 2] * 2, "median_power_w": [np.nan] * 2}
 
     def one(f):
-        w, _, s_dot, _, force, pose = _paper_layer(pre, f, ride.source)
+        w, _, s_dot, _, force, _ = _paper_layer(pre, f, ride.source)
         paper = _layer_figures(s_dot[m], w[m], force[m] * s_dot[m], pre.w_loader[m])
         if not reference:
             return f, paper, nan_layer, {"limited_samples": None}
-        ref = _reference(mech, pre.limits, cfg.plan, pose.roll, pose.pitch, pre.dt, attitude=False)
+        ref = _reference(pre, f, attitude=False)
         J = mech.angular_jacobian(ref.s[m], "platform")
         w_ref = np.einsum("nij,nj->ni", J, ref.s_dot[m])[:, :2]
         return f, paper, _layer_figures(ref.s_dot[m], w_ref, ref.power[m], pre.w_loader[m]), ref.events

@@ -10,7 +10,9 @@
 namespace loadersim::config {
 
 struct Node {
-  enum class Type { kTable, kArray, kBoolean, kInteger, kReal, kString };
+  // kOther: a value no key takes (a TOML date or time, an integer beyond 64 bits, a Python None), described in
+  // `text`; the reader refuses it naming the key.
+  enum class Type { kTable, kArray, kBoolean, kInteger, kReal, kString, kOther };
 
   Type type = Type::kTable;
   bool boolean = false;
@@ -52,6 +54,13 @@ struct Node {
     return n;
   }
 
+  static Node other(std::string what) {
+    Node n;
+    n.type = Type::kOther;
+    n.text = std::move(what);
+    return n;
+  }
+
   bool is_table() const noexcept { return type == Type::kTable; }
   bool is_number() const noexcept { return type == Type::kReal || type == Type::kInteger; }
   /// The value of a kReal or kInteger node as a double.
@@ -62,7 +71,8 @@ struct Node {
   Node& child(const std::string& key);
 };
 
-/// A short rendering of a value for error messages: 1.5, "abc", true, [3 items], {table}.
+/// A short rendering of a value for error messages: 1.5, 3.0 (a real), 3 (an integer), "abc", true, [3 items],
+/// a table; reals in the shortest form that reads back to the same double.
 std::string describe(const Node& node);
 
 /// The document as one line of JSON (tables as objects in document order; reals with 17 significant digits, so

@@ -2,8 +2,7 @@
 // like the other parameter structs; the ranges of its fields are declared in the configuration table
 // (loadersim/config/schema.hpp), which checks them: config::validate(const PlanParams&).
 //
-// Today the Python planner (python/harness/loadersim/planner.py) reads these; the live planner (cpp/planner,
-// the "Live controller" issue) will run the same chain in C++ from the same struct.
+// The C++ planner (planner.hpp) runs its chain from these, offline for Python's plan() and live.
 #pragma once
 
 namespace loadersim {
