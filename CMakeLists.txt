@@ -57,6 +57,7 @@ add_subdirectory(cpp/controller)
 add_subdirectory(cpp/sim)
 add_subdirectory(cpp/planner)
 add_subdirectory(cpp/config)
+add_subdirectory(cpp/live)
 if(LOADERSIM_BUILD_CLI)
   include(GNUInstallDirs)
   add_subdirectory(cpp/cli)
@@ -79,12 +80,12 @@ endif()
 if(NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS loadersim_kinematics loadersim_hydraulics loadersim_plant loadersim_controller loadersim_sim loadersim_planner loadersim_config loadersim_warnings
+  install(TARGETS loadersim_kinematics loadersim_hydraulics loadersim_plant loadersim_controller loadersim_sim loadersim_planner loadersim_config loadersim_live loadersim_warnings
           EXPORT loadersimTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY cpp/kinematics/include/ cpp/hydraulics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/ cpp/planner/include/ cpp/config/include/
+  install(DIRECTORY cpp/kinematics/include/ cpp/hydraulics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/ cpp/planner/include/ cpp/config/include/ cpp/live/include/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
   configure_package_config_file(cmake/loadersimConfig.cmake.in

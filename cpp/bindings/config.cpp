@@ -139,6 +139,25 @@ void bind_config(py::module_& mod) {
           "validate", [](const PlanParams& p) { raise(config::validate(p)); },
           "Checks the ranges of the configuration table; raises ConfigFileError naming the key (plan.…).");
 
+  py::class_<LiveParams>(mod, "LiveParams", "C++ LiveParams (cpp/live/live.hpp): the [live] section")
+      .def(py::init<>())
+      .def("__copy__", [](const LiveParams& p) { return p; })
+      .def_readwrite("cue_timeout_s", &LiveParams::cue_timeout_s)
+      .def_readwrite("playback_delay_s", &LiveParams::playback_delay_s)
+      .def_readwrite("extrapolation_horizon_s", &LiveParams::extrapolation_horizon_s)
+      .def_readwrite("fade_time_s", &LiveParams::fade_time_s)
+      .def_readwrite("estop_enable_delay_s", &LiveParams::estop_enable_delay_s)
+      .def_readwrite("overrun_consecutive", &LiveParams::overrun_consecutive)
+      .def_property(
+          "cue_omega_max_radps", [](const LiveParams& p) { return p.limits.omega_max_radps; },
+          [](LiveParams& p, double v) { p.limits.omega_max_radps = v; })
+      .def_property(
+          "cue_force_max_mps2", [](const LiveParams& p) { return p.limits.force_max_mps2; },
+          [](LiveParams& p, double v) { p.limits.force_max_mps2 = v; })
+      .def_property(
+          "cue_angle_max_rad", [](const LiveParams& p) { return p.limits.angle_max_rad; },
+          [](LiveParams& p, double v) { p.limits.angle_max_rad = v; });
+
   py::class_<ConfigParams> cls(mod, "ConfigParams",
                                "C++ config::ConfigParams (cpp/config/schema.hpp): every section of a configuration");
   cls.def(py::init<>());
@@ -150,6 +169,7 @@ void bind_config(py::module_& mod) {
   section<SupervisorParams>(cls, "supervisor", [](ConfigParams& c) -> SupervisorParams& { return c.system.supervisor; });
   section<SimulationParams>(cls, "simulation", [](ConfigParams& c) -> SimulationParams& { return c.system.simulation; });
   section<PlanParams>(cls, "plan", [](ConfigParams& c) -> PlanParams& { return c.plan; });
+  section<LiveParams>(cls, "live", [](ConfigParams& c) -> LiveParams& { return c.live; });
 
   py::class_<Field>(mod, "ConfigField", "One key of the configuration table (C++ config::Field)")
       .def_readonly("key", &Field::key)

@@ -222,6 +222,14 @@ void bind_model_and_controller(py::module_& mod) {
 }  // namespace
 
 void bind_controller(py::module_& mod) {
+  mod.def(
+      "fault_names",
+      []() {
+        std::vector<std::string> v;
+        for (int b = 0; b < kFaultBits; ++b) v.emplace_back(fault_name(b));
+        return v;
+      },
+      "The names of the fault word's bits, bit 0 first (C++ fault_name, supervisor.hpp).");
   bind_pid(mod);
   bind_params(mod);
   bind_governor(mod);

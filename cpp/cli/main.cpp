@@ -23,6 +23,7 @@
 #include <vector>
 
 #include "config_file.hpp"
+#include "live_loop.hpp"
 
 #ifndef LOADERSIM_VERSION
 #define LOADERSIM_VERSION "unknown"
@@ -71,11 +72,20 @@ void print_config(const cli::FileConfig& c) { std::cout << config::to_json(confi
 
 int usage(std::ostream& os, int code) {
   os << "usage: loadersim-controller --config FILE [--gains FILE] --reference CSV --out CSV\n"
+        "       loadersim-controller --live --config FILE [--gains FILE] --out CSV [--listen HOST:PORT] [--engage]\n"
+        "                            [--lockstep] [--duration S] [--rotate-mb MB] [--no-realtime]\n"
         "  --config FILE     loadersim TOML configuration (configs/default.toml shows every key)\n"
         "  --gains FILE      gain file ([controller] section only, e.g. from the tuning harness) over the config\n"
         "  --reference CSV   header t,s1,s4 (s, m) or t,roll,pitch (s, rad); time strictly increasing\n"
         "  --out CSV         log, one row per controller sample\n"
         "  --print-config    print the parsed configuration as JSON and exit (needs --config)\n"
+        "  --live            the real-time loop on UDP cues (docs/live.md); starts PARKED\n"
+        "  --listen H:P      the cue socket (default 127.0.0.1:5600)\n"
+        "  --engage          engage at once (interlocks permitting) instead of on an ENGAGE command\n"
+        "  --lockstep        advance on the cues' timestamps, not the wall clock (a deterministic replay)\n"
+        "  --duration S      stop after S s of loop time (park, flush the log, exit)\n"
+        "  --rotate-mb MB    start a new log file after MB megabytes (default 256)\n"
+        "  --sim-estop-at S, --sim-door-open-at S   software in the loop: open the e-stop or the door at S s\n"
         "  --version         print the version\n"
         "exit codes: 0 ok, 1 the run ended in a fault, 2 bad input, 3 I/O error or log loss\n";
   return code;
@@ -398,6 +408,8 @@ int verdict(const Run& run) {
 struct Args {
   std::string config, gains, reference, out;
   bool print = false;
+  bool live = false;
+  cli::LiveArgs live_args;
 };
 
 /// Parses the command line into `args`. Returns an exit code when the command line alone decides (--help,
@@ -420,8 +432,29 @@ std::optional<int> parse_args(int argc, char** argv, Args& args) {
       args.print = true;
       continue;
     }
+    std::string v;
+    auto number = [&](double& dst) {
+      if (!value(v)) return false;
+      char* end = nullptr;
+      dst = std::strtod(v.c_str(), &end);
+      return *end == '\0' && std::isfinite(dst) && dst >= 0;
+    };
+    if (a == "--live") { args.live = true; continue; }
+    if (a == "--engage") { args.live_args.engage = true; continue; }
+    if (a == "--lockstep") { args.live_args.lockstep = true; continue; }
+    if (a == "--no-realtime") { args.live_args.realtime = false; continue; }
+    if (a == "--listen" && value(args.live_args.listen)) continue;
+    if (a == "--duration" && number(args.live_args.duration_s)) continue;
+    if (a == "--sim-estop-at" && number(args.live_args.sim_estop_at_s)) continue;
+    if (a == "--sim-door-open-at" && number(args.live_args.sim_door_open_at_s)) continue;
+    if (a == "--rotate-mb" && number(args.live_args.rotate_mb) && args.live_args.rotate_mb > 0) continue;
     std::cerr << "loadersim-controller: unknown or incomplete argument '" << a << "'\n";
     return usage(std::cerr, kExitBadInput);
+  }
+  if (args.live) {
+    if (args.config.empty() || args.out.empty() || !args.reference.empty() || args.print) return usage(std::cerr, kExitBadInput);
+    args.live_args.out = args.out;
+    return std::nullopt;
   }
   if (args.config.empty() || (!args.print && (args.reference.empty() || args.out.empty())))
     return usage(std::cerr, kExitBadInput);
@@ -446,6 +479,10 @@ int main(int argc, char** argv) {
     if (!configure(args, cfg, nullptr, err)) return fail(err, kExitBadInput);
     print_config(cfg);
     return finish_stdout();
+  }
+  if (args.live) {
+    if (!configure(args, cfg, nullptr, err)) return fail(err, kExitBadInput);
+    return cli::run_live(args.live_args, cfg, args.config);
   }
   Simulator sim;
   if (!configure(args, cfg, &sim, err)) return fail(err, kExitBadInput);

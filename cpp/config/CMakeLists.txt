@@ -8,4 +8,4 @@ set_target_properties(loadersim_config PROPERTIES EXPORT_NAME config)
 target_include_directories(loadersim_config PUBLIC
   $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
   $<INSTALL_INTERFACE:include>)
-target_link_libraries(loadersim_config PUBLIC loadersim::sim loadersim::planner PRIVATE $<BUILD_INTERFACE:loadersim_warnings>)
+target_link_libraries(loadersim_config PUBLIC loadersim::sim loadersim::planner loadersim::live PRIVATE $<BUILD_INTERFACE:loadersim_warnings>)

@@ -49,6 +49,18 @@ Node changed(const Field& f, const ConfigParams& p) {
   return v;
 }
 
+// The libraries' own checks of a whole configuration: the Simulator's, then the live controller's.
+ConfigError configure_all(const ConfigParams& p) {
+  Simulator sim;
+  if (ConfigError e = sim.configure(p.system)) return e;
+  std::array<GovernorLimits, 2> lim{};
+  if (ConfigError e = planner_limits(sim.controller().model(), sim.supervisor().params(), p.plan, lim)) return e;
+  Planner planner;
+  if (ConfigError e = planner.configure(sim.controller().model().mechanism(), p.plan, 1.0 / sim.controller().dt_s(), lim)) return e;
+  LiveController live;
+  return live.configure(sim.supervisor(), planner, p.live);
+}
+
 TEST(ConfigTable, KeysAreUniqueAndEveryFieldHasADocLine) {
   const auto& fields = config_fields();
   ASSERT_GT(fields.size(), 140u);
@@ -127,8 +139,7 @@ TEST(ConfigTable, RangesAgreeWithTheConfigureChecks) {
         const ConfigError by_reader = read(doc_with(f.key, v), p);
         EXPECT_TRUE(starts_with(by_reader.field, f.key)) << f.key << " = " << x << ": the reader said " << by_reader.what();
         f.set(p, v);  // what a C++ caller could do
-        Simulator sim;
-        const ConfigError by_configure = sim.configure(p.system);
+        const ConfigError by_configure = configure_all(p);
         EXPECT_TRUE(starts_with(by_configure.field, f.key))
             << f.key << "[" << i << "] = " << x << ": configure said '" << by_configure.what() << "'";
         ++checked;
@@ -159,8 +170,7 @@ TEST(ConfigTable, AClosedBoundIsAcceptedByConfigureToo) {
       ASSERT_TRUE(read(doc_with(f.key, v), p).ok()) << f.key;
       if (f.name() == "static_n")  // the one cross-field pair with a bound on a bound: static ≥ Coulomb, so both
         for (CylinderParams& c : p.system.hydraulics.cylinder) c.coulomb_n = std::min(c.coulomb_n, c.static_n);
-      Simulator sim;
-      const ConfigError e = sim.configure(p.system);
+      const ConfigError e = configure_all(p);
       EXPECT_FALSE(starts_with(e.field, f.key)) << f.key << " = " << x << ": configure refused it: " << e.what();
       ++checked;
     }

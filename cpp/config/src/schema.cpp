@@ -432,6 +432,30 @@ void plan(std::vector<Field>& out) {
          pl(&PlanParams::lead_in_s));
 }
 
+void live(std::vector<Field>& out) {
+  Table t{out, "live."};
+  auto lv = [](double LiveParams::*m) { return [m](P& c) -> double& { return c.live.*m; }; };
+  auto lim = [](double CueLimits::*m) { return [m](P& c) -> double& { return c.live.limits.*m; }; };
+  t.real("cue_timeout_s", "s", left_open(0, 10), "the watchdog: no valid cue this long and the platform parks (cue_lost)",
+         lv(&LiveParams::cue_timeout_s));
+  t.real("playback_delay_s", "s", closed(0, 0.5), "cues play this long after they arrive: room to interpolate",
+         lv(&LiveParams::playback_delay_s));
+  t.real("extrapolation_horizon_s", "s", closed(0, 0.5), "beyond the newest cue, extrapolate at most this far, then hold",
+         lv(&LiveParams::extrapolation_horizon_s));
+  t.real("fade_time_s", "s", left_open(0, 60), "a pause, resume, intensity change or engage fades over this long",
+         lv(&LiveParams::fade_time_s));
+  t.real("estop_enable_delay_s", "s", closed(0, 1), "after an e-stop the park runs, and the enable drops this long after",
+         lv(&LiveParams::estop_enable_delay_s));
+  t.integer("overrun_consecutive", closed(1, 1000), "this many late steps in a row latch overrun (each one is counted)",
+            [](P& c) -> int& { return c.live.overrun_consecutive; });
+  t.real("cue_omega_max_radps", "rad/s", left_open(0, 100), "a cue's rate beyond this is dropped as out of range",
+         lim(&CueLimits::omega_max_radps));
+  t.real("cue_force_max_mps2", "m/s2", left_open(0, 1000), "a cue's specific force beyond this is dropped as out of range",
+         lim(&CueLimits::force_max_mps2));
+  t.real("cue_angle_max_rad", "rad", left_open(0, 1.5), "a pose's roll or pitch beyond this is dropped as out of range",
+         lim(&CueLimits::angle_max_rad));
+}
+
 std::vector<Field> build() {
   std::vector<Field> f;
   f.reserve(200);
@@ -443,6 +467,7 @@ std::vector<Field> build() {
   supervisor(f);
   simulation(f);
   plan(f);
+  live(f);
   return f;
 }
 

@@ -20,6 +20,14 @@ const char* to_string(MotionState s) noexcept {
   return "?";
 }
 
+const char* fault_name(int bit) noexcept {
+  static const char* const names[kFaultBits] = {
+      "input_non_finite", "reference_non_finite", "displacement_range", "displacement_rate", "displacement_stuck",
+      "pressure_range",   "supply_lost",          "following_error",    "overrun",           "pressure_high",
+      "engage_timeout",   "cue_lost",             "estop",              "interlock"};
+  return bit >= 0 && bit < kFaultBits ? names[bit] : "?";
+}
+
 Supervisor::Supervisor() { (void)configure(Controller(), SupervisorParams{}); }
 
 ConfigError Supervisor::configure(const Controller& controller, const SupervisorParams& in) {
@@ -199,6 +207,7 @@ std::uint32_t run_checks(const Supervisor& sup, ServoState& st, const ServoInput
     st.last_meas = ci.s_meas;
   }
   if (in.supervisor.last_step_duration_s > p.overrun_budget_s) fresh |= kFaultOverrun;
+  fresh |= in.supervisor.external_faults & (kFaultCueLost | kFaultEstop | kFaultInterlock);
   if (st.report.state == MotionState::kEngaging &&
       st.time_in_state_s > p.engage_pressure_time_s + p.engage_timeout_s)
     fresh |= kFaultEngageTimeout;

@@ -128,17 +128,9 @@ Status paper_layer(const Planner& pl, PlannerData& d, const Vector2& w) noexcept
   return Status::kOk;
 }
 
-// Washout, scaling, the workspace clamp and the inverse problem: the lengths asked of the governor.
-Status requested(const Planner& pl, PlannerData& d) noexcept {
-  const PlanParams& p = pl.params();
+// The workspace clamp (counted) and the inverse problem: the lengths asked of the governor.
+Status clamp_and_invert(const Planner& pl, PlannerData& d, double r, double q) noexcept {
   const MechanismParams& mp = pl.mechanism().params();
-  double r = d.roll_paper_rad, q = d.pitch_paper_rad;
-  if (pl.washout_filter().sections > 0) {
-    r = filter_step(pl.washout_filter(), d.washout[0], r);
-    q = filter_step(pl.washout_filter(), d.washout[1], q);
-  }
-  r *= p.roll_scale;
-  q *= p.pitch_scale;
   PlannerCounters& c = d.counters;
   const double rmax = mp.workspace_roll_max_rad, qmax = mp.workspace_pitch_max_rad;
   if (std::abs(r) > rmax) ++c.workspace_roll_samples;
@@ -150,6 +142,17 @@ Status requested(const Planner& pl, PlannerData& d) noexcept {
   if (const Status st = inverse(pl.mechanism(), d.mech, d.roll_rad, d.pitch_rad); st != Status::kOk) return st;
   d.s_requested = d.mech.s;
   return Status::kOk;
+}
+
+// Washout and scaling of the paper layer's attitude, then the clamp and the inverse problem.
+Status requested(const Planner& pl, PlannerData& d) noexcept {
+  const PlanParams& p = pl.params();
+  double r = d.roll_paper_rad, q = d.pitch_paper_rad;
+  if (pl.washout_filter().sections > 0) {
+    r = filter_step(pl.washout_filter(), d.washout[0], r);
+    q = filter_step(pl.washout_filter(), d.washout[1], q);
+  }
+  return clamp_and_invert(pl, d, r * p.roll_scale, q * p.pitch_scale);
 }
 
 // ṡ, s̈ by backward differences and the pass-through governor (govern_sequence's first-sample rule).
@@ -198,6 +201,15 @@ Status plan_step(const Planner& pl, PlannerData& d, const Vector2& omega_xy) noe
   d.omega_filtered = w;
   if (const Status st = paper_layer(pl, d, w); st != Status::kOk) return st;
   if (const Status st = requested(pl, d); st != Status::kOk) return st;
+  governed(pl, d);
+  ++d.k;
+  ++d.counters.samples;
+  return Status::kOk;
+}
+
+Status plan_pose_step(const Planner& pl, PlannerData& d, double roll_rad, double pitch_rad) noexcept {
+  if (!(std::isfinite(roll_rad) && std::isfinite(pitch_rad))) return Status::kNonFiniteInput;
+  if (const Status st = clamp_and_invert(pl, d, roll_rad, pitch_rad); st != Status::kOk) return st;
   governed(pl, d);
   ++d.k;
   ++d.counters.samples;

@@ -119,6 +119,21 @@ ConfigError Simulator::configure(const SystemParams& p) {
   return configure(plant, controller, true_sensors, p.simulation, p.supervisor, p.sensors.displacement_offset_m);
 }
 
+void measure(const Simulator& sim, const PlantState& x, bool supply_on, Rng& rng, Vector2& s_meas,
+             Eigen::Vector4d& p_meas, double& supply_pa) noexcept {
+  const SensorParams& sp = sim.sensors();
+  const Vector2& calibration = sim.calibration_m();
+  for (int i = 0; i < 2; ++i)
+    s_meas(i) = quantise(x(state::kS + i) + sp.displacement_offset_m(i) + sp.displacement_noise_m * rng.gauss(),
+                         sp.displacement_resolution_m) -
+                calibration(i);
+  for (int j = 0; j < 4; ++j)
+    p_meas(j) = quantise(x(state::kP + j) + sp.pressure_offset_pa(j) + sp.pressure_noise_pa * rng.gauss(),
+                         sp.pressure_resolution_pa);
+  const HydraulicParams& hp = sim.plant().params();
+  supply_pa = (supply_on ? hp.supply.supply_pressure_pa : hp.supply.tank_pressure_pa) + sp.pressure_noise_pa * rng.gauss();
+}
+
 Status simulate(const Simulator& sim, int n, const double* s_ref, const double* s_ref_dot, const double* s_ref_ddot,
                 const SimulationLog& log, int* failed_at, const Scenario& sc, SimulationSummary* summary) noexcept {
   if (failed_at) *failed_at = -1;
@@ -126,11 +141,9 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
   const Supervisor& sup = sim.supervisor();
   const Controller& ctl = sup.controller();
   const Plant& plant = sim.plant();
-  const SensorParams& sp = sim.sensors();
   const double dt = ctl.dt_s();
   Rng rng{sim.params().seed};
   const Vector2 zero_error = sim.zero_error_m();
-  const Vector2& calibration = sim.calibration_m();
   const Vector2 s0 = sc.start != MotionState::kEngaged ? sup.park_lengths()
                      : sc.start_where_read       ? Vector2(Vector2(s_ref[0], s_ref[1]) - zero_error)
                                                  : Vector2(s_ref[0], s_ref[1]);
@@ -157,22 +170,13 @@ Status simulate(const Simulator& sim, int n, const double* s_ref, const double* 
     if (k == sc.supply_lost_at) pin.supply_on = false;
     // measure
     ControllerInputs& cin = sin.controller;
-    for (int i = 0; i < 2; ++i)
-      cin.s_meas(i) = quantise(x(state::kS + i) + sp.displacement_offset_m(i) + sp.displacement_noise_m * rng.gauss(),
-                               sp.displacement_resolution_m) -
-                      calibration(i);
+    measure(sim, x, pin.supply_on, rng, cin.s_meas, cin.p_meas, sin.supervisor.supply_pressure_pa);
     if (sc.sensor_stuck_at >= 0 && k >= sc.sensor_stuck_at) {
       if (k == sc.sensor_stuck_at) stuck_value = cin.s_meas(sc.stuck_axis);
       cin.s_meas(sc.stuck_axis) = stuck_value;
     }
     if (sc.sensor_jump_at >= 0 && k >= sc.sensor_jump_at) cin.s_meas(sc.jump_axis) += sc.sensor_jump_m;
     if (sc.sensor_nan_at >= 0 && k >= sc.sensor_nan_at) cin.s_meas(0) = std::numeric_limits<double>::quiet_NaN();
-    for (int j = 0; j < 4; ++j)
-      cin.p_meas(j) = quantise(x(state::kP + j) + sp.pressure_offset_pa(j) + sp.pressure_noise_pa * rng.gauss(),
-                               sp.pressure_resolution_pa);
-    const HydraulicParams& hp = plant.params();
-    sin.supervisor.supply_pressure_pa =
-        (pin.supply_on ? hp.supply.supply_pressure_pa : hp.supply.tank_pressure_pa) + sp.pressure_noise_pa * rng.gauss();
     sin.supervisor.engage = k == sc.engage_at;
     sin.supervisor.park = k == sc.park_at;
     sin.supervisor.off = k == sc.off_at;

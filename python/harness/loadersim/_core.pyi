@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Planner', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'govern_reference', 'pid_linear', 'pid_response', 'planner_limits', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
+__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'LiveParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Planner', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'fault_names', 'govern_reference', 'pid_linear', 'pid_response', 'planner_limits', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
 class RockerBodyParams:
     def __init__(self) -> None:
         ...
@@ -1055,12 +1055,75 @@ class PlanParams:
     @washout_hz.setter
     def washout_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+class LiveParams:
+    """
+    C++ LiveParams (cpp/live/live.hpp): the [live] section
+    """
+    def __copy__(self) -> LiveParams:
+        ...
+    def __init__(self) -> None:
+        ...
+    @property
+    def cue_angle_max_rad(self) -> float:
+        ...
+    @cue_angle_max_rad.setter
+    def cue_angle_max_rad(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def cue_force_max_mps2(self) -> float:
+        ...
+    @cue_force_max_mps2.setter
+    def cue_force_max_mps2(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def cue_omega_max_radps(self) -> float:
+        ...
+    @cue_omega_max_radps.setter
+    def cue_omega_max_radps(self, arg1: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def cue_timeout_s(self) -> float:
+        ...
+    @cue_timeout_s.setter
+    def cue_timeout_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def estop_enable_delay_s(self) -> float:
+        ...
+    @estop_enable_delay_s.setter
+    def estop_enable_delay_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def extrapolation_horizon_s(self) -> float:
+        ...
+    @extrapolation_horizon_s.setter
+    def extrapolation_horizon_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def fade_time_s(self) -> float:
+        ...
+    @fade_time_s.setter
+    def fade_time_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def overrun_consecutive(self) -> int:
+        ...
+    @overrun_consecutive.setter
+    def overrun_consecutive(self, arg0: typing.SupportsInt | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def playback_delay_s(self) -> float:
+        ...
+    @playback_delay_s.setter
+    def playback_delay_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ConfigParams:
     """
     C++ config::ConfigParams (cpp/config/schema.hpp): every section of a configuration
     """
     controller: ControllerParams
     hydraulics: HydraulicParams
+    live: LiveParams
     mechanism: MechanismParams
     plan: PlanParams
     sensors: SensorParams
@@ -1157,6 +1220,10 @@ def config_fields() -> list[ConfigField]:
 def config_markdown() -> str:
     """
     docs/configuration.md, generated from the table.
+    """
+def fault_names() -> list[str]:
+    """
+    The names of the fault word's bits, bit 0 first (C++ fault_name, supervisor.hpp).
     """
 def govern_reference(s_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], s_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], v_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], a_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], dt_s: typing.SupportsFloat | typing.SupportsIndex, a_rest: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ..., a_drop: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """

@@ -500,7 +500,35 @@ def build_parser() -> argparse.ArgumentParser:
     zr.add_argument("--overtravel-mm", type=float, default=1.5, help="reference past each stop, mm (default 1.5)")
     zr.add_argument("--out", default="out/zero", help="output folder (default: out/zero)")
     zr.set_defaults(func=cmd_zero)
+    sd = sub.add_parser("send", help="replay a ride as cues over UDP to loadersim-controller --live")
+    sd.add_argument("--to", required=True, help="HOST:PORT of the live controller's --listen")
+    sd.add_argument("--ride", help="an IMU log (CSV, docs/ride-log.md); default: the synthetic ride of --preset")
+    sd.add_argument("--imu-point", help="with --ride: the IMU's position in the loader frame, x,y,z in m")
+    sd.add_argument("--preset", choices=("cab", "body"), default="cab", help="synthetic ride preset (default: cab)")
+    sd.add_argument("--duration", type=float, default=60.0, help="seconds of synthetic ride (default 60)")
+    sd.add_argument("--rate-hz", type=float, default=100.0, help="cue rate (default 100)")
+    sd.add_argument("--stop-at", type=float, help="stop sending at this ride time, s")
+    sd.add_argument("--lockstep", action="store_true", help="as fast as the receiver takes them (for --lockstep)")
+    sd.set_defaults(func=cmd_send)
     return parser
+
+
+def cmd_send(args: argparse.Namespace) -> int:
+    """Replays a ride as cue datagrams (loadersim.live)."""
+    from . import ride as rides
+    from .live import cue_lines, parse_address, send
+
+    to = parse_address(args.to)
+    if args.ride:
+        if not args.imu_point:
+            raise ValueError("--imu-point x,y,z (the IMU's position in the loader frame, m) is required with --ride")
+        ride = rides.read_csv(args.ride, imu_point_m=_parse_point(args.imu_point))
+    else:
+        ride = rides.synthetic(args.duration, preset=args.preset)
+    lines = cue_lines(ride, args.rate_hz, args.stop_at)
+    n = send(lines, to, args.rate_hz, realtime=not args.lockstep)
+    print(f"loadersim send: {n} cues at {args.rate_hz:g} Hz to {args.to} ({ride.source})")
+    return EXIT_OK
 
 
 # The exit codes of every loadersim command, as the controller binary's (README, "Exit codes").

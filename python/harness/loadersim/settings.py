@@ -28,7 +28,7 @@ PlanSettings = _core.PlanParams
 docs/planning.md). The C++ PlanParams (cpp/planner/params.hpp); ``validate()`` checks the ranges of the
 configuration table. Read by the Python planner; the controller binary reads and checks the section too."""
 
-_SECTIONS = ("mechanism", "hydraulics", "truth", "sensors", "controller", "supervisor", "simulation", "plan")
+_SECTIONS = ("mechanism", "hydraulics", "truth", "sensors", "controller", "supervisor", "simulation", "plan", "live")
 # The truth's factors, from the configuration table; the transducers' zero error is not a factor.
 TRUTH_KEYS = tuple(f.key.split(".", 1)[1] for f in _core.config_fields() if f.key.startswith("truth."))
 _TRUTH_FACTORS = tuple(k for k in TRUTH_KEYS if k != "displacement_offset_m")
@@ -46,6 +46,9 @@ class Config:
     supervisor: _core.SupervisorParams = field(default_factory=_core.SupervisorParams)
     simulation: _core.SimulationParams = field(default_factory=_core.SimulationParams)
     plan: PlanSettings = field(default_factory=PlanSettings)
+    live: _core.LiveParams = field(
+        default_factory=_core.LiveParams
+    )  # the live controller (loadersim-controller --live)
     source: str = "embedded default"
 
     @classmethod

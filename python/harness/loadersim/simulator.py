@@ -19,19 +19,7 @@ __all__ = ["FAULTS", "OpenLoopResult", "SimulationResult", "Simulator", "fault_n
 
 STATES = ("OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD")
 # The latched fault word's bits, in order (cpp/controller/include/loadersim/controller/supervisor.hpp).
-FAULTS = (
-    "input_non_finite",
-    "reference_non_finite",
-    "displacement_range",
-    "displacement_rate",
-    "displacement_stuck",
-    "pressure_range",
-    "supply_lost",
-    "following_error",
-    "overrun",
-    "pressure_high",
-    "engage_timeout",
-)
+FAULTS = tuple(_core.fault_names())
 
 
 def fault_names(word: int) -> list[str]:

@@ -19,15 +19,18 @@
 #include <vector>
 
 #include "loadersim/config/document.hpp"
+#include "loadersim/live/live.hpp"
 #include "loadersim/planner/params.hpp"
 #include "loadersim/sim/simulator.hpp"
 
 namespace loadersim::config {
 
-/// Everything a configuration file holds: the system a Simulator is configured with, and the plan section.
+/// Everything a configuration file holds: the system a Simulator is configured with, the plan section and the
+/// live controller's.
 struct ConfigParams {
   SystemParams system;
   PlanParams plan;
+  LiveParams live;
 };
 
 enum class FieldType {

@@ -34,7 +34,14 @@ enum Fault : std::uint32_t {
   kFaultOverrun = 1u << 8,              // the previous step took longer than its budget
   kFaultPressureHigh = 1u << 9,         // a chamber pressure above the working limit (real over-pressure)
   kFaultEngageTimeout = 1u << 10,       // the engage ramp did not reach the reference in time
+  // Raised outside the servo step (SupervisorInputs::external_faults), by the live controller:
+  kFaultCueLost = 1u << 11,             // no valid cue for cue_timeout_s: the cue fades out and the platform parks
+  kFaultEstop = 1u << 12,               // the e-stop input: park at once (category 1), then the enable drops
+  kFaultInterlock = 1u << 13,           // an operator interlock opened while the platform moved
 };
+constexpr int kFaultBits = 14;
+/// The stable name of fault bit `bit` (0 ≤ bit < kFaultBits), as in the logs and docs/safety.md; "?" otherwise.
+const char* fault_name(int bit) noexcept;
 /// Faults after which the servo loop cannot be trusted: valves to null (HOLD) instead of a park.
 constexpr std::uint32_t kFaultsLoopLost = kFaultInputNonFinite | kFaultDisplacementRange | kFaultDisplacementRate |
                                           kFaultDisplacementStuck | kFaultSupplyLost | kFaultPressureRange;
@@ -74,6 +81,7 @@ struct SupervisorInputs {
   bool hold = false;
   double supply_pressure_pa = 0.0;       // measured
   double last_step_duration_s = 0.0;     // measured by the caller's executor (0 in simulation)
+  std::uint32_t external_faults = 0;     // Fault bits raised outside the servo step, latched like its own
 };
 
 /// Counters of limiting events (never silent) and the current fault word.

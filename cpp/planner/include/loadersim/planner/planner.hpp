@@ -102,6 +102,10 @@ void reset(const Planner& planner, PlannerData& data) noexcept;
 /// requested pose cannot be reached); data is then left at the last good sample.
 Status plan_step(const Planner& planner, PlannerData& data, const Vector2& omega_xy) noexcept;
 
+/// One sample of a pose cue (roll, pitch, rad): it bypasses the rate chain (filters, integration, washout and
+/// scaling) and goes to the workspace clamp, the inverse problem and the governor, as Moog's DOF mode does.
+Status plan_pose_step(const Planner& planner, PlannerData& data, double roll_rad, double pitch_rad) noexcept;
+
 /// plan_step over n samples of omega_xy (n, 2) from rest; every output array (n, 2) row-major, or null to skip
 /// (acted: int32). Returns kOk or the first failing status, with its sample in *failed_at. Real-time safe.
 struct PlanOutputs {

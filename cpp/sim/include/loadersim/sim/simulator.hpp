@@ -139,6 +139,15 @@ class Simulator {
   SimulationParams sim_;
 };
 
+struct Rng;
+
+/// The simulated transducers read the plant state x: lengths (quantise(s + offset + noise) − calibration), the four
+/// chamber pressures and the supply pressure, drawing the noise from `rng` in that order. simulate() and the live
+/// controller's simulated I/O (cpp/live) read through this one function, so that the same seed reads the same.
+/// Real-time safe.
+void measure(const Simulator& sim, const PlantState& x, bool supply_on, Rng& rng, Vector2& s_meas,
+             Eigen::Vector4d& p_meas, double& supply_pa) noexcept;
+
 /// Runs n samples at the controller rate starting at rest at s_ref[0] (consistent pressures), the reference
 /// given as (n, 2) arrays of s, ṡ, s̈. Returns the first non-ok status (and the sample it happened at in
 /// *failed_at) or kOk. Real-time-shaped: no allocation inside the loop.

@@ -1,0 +1,98 @@
+// Cue input of the live controller: the text datagrams a vehicle simulation sends, parsed without allocation, and
+// the stream that orders, times, interpolates and watches them. Real-time safe: noexcept, no allocation.
+//
+// One datagram is one ASCII line (a trailing "\n" or "\r\n" is allowed):
+//   cue      seq,t_s,omega_x,omega_y,omega_z,f_x,f_y,f_z   rad/s and m/s² at the IMU point, loader frame
+//   pose     seq,t_s,roll_rad,pitch_rad                     bypasses the cue chain (Moog's DOF mode)
+//   command  ENGAGE | PARK | RESET | PAUSE | RESUME | INTENSITY x   (0 ≤ x ≤ 1)
+// seq is an unsigned 32-bit counter, t_s the sender's clock. Anything else is dropped and counted by reason.
+#pragma once
+
+#include <array>
+#include <cstddef>
+#include <cstdint>
+
+#include "loadersim/kinematics/mechanism.hpp"
+
+namespace loadersim {
+
+enum class MessageKind : std::uint8_t { kInvalid = 0, kCue, kPose, kCommand };
+enum class CommandKind : std::uint8_t { kEngage = 0, kPark, kReset, kPause, kResume, kIntensity };
+
+/// Why a datagram was dropped. The stream counts each.
+enum class Drop : std::uint8_t {
+  kMalformed = 0,  // not one of the three forms (field count, a field that is no number, stray bytes)
+  kNonFinite,      // a NaN or infinite field
+  kOutOfRange,     // a rate, force, angle or intensity beyond CueLimits, or a negative time
+  kOutOfOrder,     // older than the last valid cue (seq and time behind it)
+  kDuplicate,      // the same seq as the last valid cue
+  kCount,
+};
+const char* to_string(Drop reason) noexcept;
+
+/// What a cue may hold; beyond it, the datagram is dropped (kOutOfRange).
+struct CueLimits {
+  double omega_max_radps = 10.0;   // |ω| of each axis
+  double force_max_mps2 = 100.0;   // |f| of each axis (10 g)
+  double angle_max_rad = 1.0;      // |roll|, |pitch| of a pose
+};
+
+struct Message {
+  MessageKind kind = MessageKind::kInvalid;
+  Drop reason = Drop::kMalformed;      // kInvalid only
+  std::uint32_t seq = 0;
+  double t_s = 0.0;
+  std::array<double, 6> value{};       // cue: ω x, y, z, f x, y, z; pose: roll, pitch
+  CommandKind command = CommandKind::kEngage;
+  double intensity = 0.0;              // INTENSITY x
+};
+
+/// Parses one datagram of `size` bytes.
+Message parse_message(const char* data, std::size_t size, const CueLimits& limits) noexcept;
+
+/// Timing of the stream (the [live] section).
+struct CueStreamParams {
+  double playback_delay_s = 0.02;  // cues play this much after they arrive: one interval at 50 Hz to interpolate
+  double horizon_s = 0.05;         // beyond the newest cue, extrapolate at most this far, then hold (counted)
+};
+
+/// The cue stream: accepts valid cues and poses in order, maps the sender's clock onto the loop's, and
+/// interpolates to any loop time. Counters say what happened to every datagram it was given.
+class CueStream {
+ public:
+  explicit CueStream(const CueStreamParams& params = {}) : params_(params) {}
+
+  /// Offers a parsed message (cue or pose) that arrived at loop time `arrival_s`. False (and counted) when it is
+  /// invalid, out of order or a duplicate. A seq that falls back by more than 1000, or to 0, is a sequence
+  /// reset (the sender restarted): accepted, the clock mapping re-made, counted.
+  bool offer(const Message& m, double arrival_s) noexcept;
+  /// The stream's value at loop time t_s: ω_x, ω_y of a cue (rad/s), or roll, pitch of a pose (rad), in `out`;
+  /// `pose` says which. False before the first valid cue.
+  bool sample(double t_s, Vector2& out, bool& pose) noexcept;
+  /// Loop time since the newest valid cue arrived (infinite before the first).
+  double age_s(double t_s) const noexcept;
+  bool started() const noexcept { return count_ > 0; }
+
+  // ---- counters ----
+  std::uint64_t offered = 0;                                   // every message given to offer()
+  std::uint64_t valid = 0;                                     // accepted
+  std::array<std::uint64_t, static_cast<int>(Drop::kCount)> dropped{};
+  std::uint64_t sequence_resets = 0;
+  std::uint64_t extrapolated = 0;   // samples past the newest cue, within the horizon
+  std::uint64_t held = 0;           // samples past the horizon: the value held
+
+ private:
+  struct Point {
+    double t_s = 0;  // sender time
+    Vector2 v = Vector2::Zero();
+    bool pose = false;
+  };
+  CueStreamParams params_;
+  Point a_, b_;          // the two newest valid points, a_ older
+  int count_ = 0;        // valid points held (0, 1, 2)
+  std::uint32_t last_seq_ = 0;
+  double offset_s_ = 0;  // loop time − sender time, set at the first cue and at each sequence reset
+  double last_arrival_s_ = 0;
+};
+
+}  // namespace loadersim

@@ -1,0 +1,287 @@
+// The live controller's core (cpp/live): the cue parser and its drop reasons, the stream's ordering and
+// interpolation, the ring, and live_step's states: PARKED at start, the watchdog, the e-stop, the interlocks.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "alloc_guard.hpp"
+#include "loadersim/live/live.hpp"
+#include "loadersim/live/ring.hpp"
+#include "../../cpp/live/examples/skeleton_driver.hpp"
+
+namespace loadersim {
+namespace {
+
+Message parse(const std::string& s) { return parse_message(s.data(), s.size(), CueLimits{}); }
+
+TEST(CueParser, ReadsCuesPosesAndCommands) {
+  const Message c = parse("17,1.25,0.1,-0.2,0.01,0.5,-0.3,9.81\n");
+  ASSERT_EQ(c.kind, MessageKind::kCue);
+  EXPECT_EQ(c.seq, 17u);
+  EXPECT_EQ(c.t_s, 1.25);
+  EXPECT_EQ(c.value[1], -0.2);
+  EXPECT_EQ(c.value[5], 9.81);
+  const Message p = parse("3,0.5,0.02,-0.01\r\n");
+  ASSERT_EQ(p.kind, MessageKind::kPose);
+  EXPECT_EQ(p.value[0], 0.02);
+  EXPECT_EQ(parse("ENGAGE").command, CommandKind::kEngage);
+  EXPECT_EQ(parse("RESET\n").command, CommandKind::kReset);
+  const Message i = parse("INTENSITY 0.4");
+  EXPECT_EQ(i.command, CommandKind::kIntensity);
+  EXPECT_EQ(i.intensity, 0.4);
+}
+
+TEST(CueParser, RefusesBadInputByReason) {
+  auto reason = [](const std::string& s) {
+    const Message m = parse(s);
+    EXPECT_EQ(m.kind, MessageKind::kInvalid) << s;
+    return m.reason;
+  };
+  for (const char* bad : {"", "1,2,3", "1,0.5,0.1,0.2,0.3,0.4,0.5", "x,0.5,0.1,0.2", "1,0.5,0.1,0.2,", "1,0.5,0x1p-3,0.2",
+                          "1,0.5, 0.1,0.2", "-1,0.5,0.1,0.2", "1,0.5,0.1,0.2,0,0,0,0,0", "ENGAGE NOW", "engage",
+                          "INTENSITY", "INTENSITY 0.5x", "1,0.5,0.1,0.2\n\n", "1,0.5,1e5000x,0.2"})
+    EXPECT_EQ(reason(bad), Drop::kMalformed) << bad;
+  const std::string nul("1,0.5,0.1\0,0.2", 14);
+  EXPECT_EQ(reason(nul), Drop::kMalformed);
+  EXPECT_EQ(reason("1,0.5,nan,0.2"), Drop::kNonFinite);
+  EXPECT_EQ(reason("1,0.5,inf,0.2,0,0,0,0"), Drop::kNonFinite);
+  EXPECT_EQ(reason("1,0.5,11,0,0,0,0,0"), Drop::kOutOfRange);    // |ω| > 10 rad/s
+  EXPECT_EQ(reason("1,0.5,0,0,0,0,0,101"), Drop::kOutOfRange);   // |f| > 100 m/s²
+  EXPECT_EQ(reason("1,0.5,1.2,0"), Drop::kOutOfRange);           // a pose past 1 rad
+  EXPECT_EQ(reason("1,-0.5,0,0"), Drop::kOutOfRange);            // negative time
+  EXPECT_EQ(reason("INTENSITY 1.5"), Drop::kOutOfRange);
+  EXPECT_EQ(reason(std::string(600, '1')), Drop::kMalformed);    // longer than any valid line
+}
+
+Message cue(std::uint32_t seq, double t, double wx, double wy) {
+  Message m;
+  m.kind = MessageKind::kCue;
+  m.seq = seq;
+  m.t_s = t;
+  m.value = {wx, wy, 0, 0, 0, 9.81};
+  return m;
+}
+
+TEST(CueStream, OrdersInterpolatesAndCountsEveryDrop) {
+  CueStream s(CueStreamParams{0.02, 0.05});
+  Vector2 v;
+  bool pose = true;
+  EXPECT_FALSE(s.sample(0.0, v, pose));
+  EXPECT_TRUE(s.offer(cue(1, 10.00, 0.0, 1.0), 0.100));  // arrival 0.100: loop = sender − 9.9
+  EXPECT_TRUE(s.offer(cue(2, 10.01, 0.1, 2.0), 0.110));
+  EXPECT_FALSE(s.offer(cue(2, 10.01, 0.1, 2.0), 0.111));  // duplicate
+  EXPECT_FALSE(s.offer(cue(1, 10.00, 0.0, 1.0), 0.112));  // out of order
+  EXPECT_FALSE(s.offer(parse("1,0.5,nan,0.2"), 0.113));
+  EXPECT_EQ(s.dropped[static_cast<int>(Drop::kDuplicate)], 1u);
+  EXPECT_EQ(s.dropped[static_cast<int>(Drop::kOutOfOrder)], 1u);
+  EXPECT_EQ(s.dropped[static_cast<int>(Drop::kNonFinite)], 1u);
+  EXPECT_EQ(s.offered, 5u);
+  EXPECT_EQ(s.valid, 2u);
+  // loop 0.125 plays sender 10.005 (0.02 behind): halfway
+  ASSERT_TRUE(s.sample(0.125, v, pose));
+  EXPECT_FALSE(pose);
+  EXPECT_NEAR(v(0), 0.05, 1e-12);
+  EXPECT_NEAR(v(1), 1.5, 1e-12);
+  // past the newest: extrapolated up to the horizon, then held
+  ASSERT_TRUE(s.sample(0.150, v, pose));  // sender 10.03: 0.02 past
+  EXPECT_NEAR(v(1), 4.0, 1e-9);
+  ASSERT_TRUE(s.sample(1.000, v, pose));
+  EXPECT_NEAR(v(1), 2.0 + 5.0, 1e-9);    // held at the horizon, 0.05 s past
+  EXPECT_EQ(s.extrapolated, 1u);
+  EXPECT_EQ(s.held, 1u);
+  EXPECT_NEAR(s.age_s(0.2), 0.09, 1e-12);
+  // a sender that restarts at seq 0 is recognised, not dropped
+  EXPECT_TRUE(s.offer(cue(0, 0.0, 0.3, 0.0), 0.300));
+  EXPECT_EQ(s.sequence_resets, 1u);
+  ASSERT_TRUE(s.sample(0.320, v, pose));
+  EXPECT_NEAR(v(0), 0.3, 1e-12);
+}
+
+TEST(SpscRing, CountsWhatItCannotHold) {
+  SpscRing<int> r(3);  // rounds up to 4
+  EXPECT_EQ(r.capacity(), 4u);
+  for (int i = 0; i < 6; ++i) r.push(i);
+  EXPECT_EQ(r.dropped(), 2u);
+  int x = -1, sum = 0;
+  while (r.pop(x)) sum += x;
+  EXPECT_EQ(sum, 0 + 1 + 2 + 3);
+}
+
+struct LiveFixture : ::testing::Test {
+  Simulator sim;
+  LiveController live;
+  SimulatedIo io;
+  std::unique_ptr<LiveData> data = std::make_unique<LiveData>();
+  double t = 0;
+  std::uint32_t seq = 0;
+
+  void SetUp() override {
+    std::array<GovernorLimits, 2> lim{};
+    ASSERT_TRUE(planner_limits(sim.controller().model(), sim.supervisor().params(), PlanParams{}, lim).ok());
+    Planner planner;
+    ASSERT_TRUE(planner.configure(sim.controller().model().mechanism(), PlanParams{}, 2000.0, lim).ok());
+    ASSERT_TRUE(live.configure(sim.supervisor(), planner, LiveParams{}).ok());
+    ASSERT_EQ(io.start(sim, sim.supervisor().park_lengths()), Status::kOk);
+    live_reset(live, *data, sim.supervisor().park_lengths());
+  }
+  MotionState state() const { return data->servo.report.state; }
+  // Runs for `seconds`, sending a 100 Hz cue while `cues`; returns the largest |valve| while the enable was off.
+  double run(double seconds, bool cues, LiveCommands first = {}) {
+    double valve_when_disabled = 0;
+    const int n = static_cast<int>(std::lround(seconds * 2000));
+    for (int k = 0; k < n; ++k, t += 5e-4) {
+      if (cues && k % 20 == 0) data->stream.offer(cue(++seq, t, 0.02 * std::sin(3 * t), 0.01), t);
+      IoInputs in;
+      io.read(in);
+      IoOutputs out;
+      live_step(live, *data, t, in, k == 0 ? first : LiveCommands{}, 0.0, out);
+      io.write(out);
+      if (!out.enable) valve_when_disabled = std::max(valve_when_disabled, out.valve.cwiseAbs().maxCoeff());
+    }
+    return valve_when_disabled;
+  }
+};
+
+TEST_F(LiveFixture, StartsParkedEngagesOnRequestAndParksWhenTheCuesStop) {
+  run(0.5, true);
+  EXPECT_EQ(state(), MotionState::kParked);  // cues alone do not engage
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  EXPECT_EQ(state(), MotionState::kEngaged);
+  EXPECT_TRUE(data->armed);
+  EXPECT_GT(data->gain, 0.9);
+  run(0.1 + 0.0015, false);  // the timeout and a few samples
+  EXPECT_TRUE(data->servo.report.faults & kFaultCueLost);
+  EXPECT_EQ(state(), MotionState::kParking);
+  run(5.0, true);  // later cues do not re-engage it
+  EXPECT_EQ(state(), MotionState::kParked);
+  LiveCommands again;
+  again.engage = true;
+  run(0.5, true, again);
+  EXPECT_EQ(state(), MotionState::kParked);  // a latched fault: no engage
+  EXPECT_EQ(data->counters.engage_refused, 1u);
+  LiveCommands reset;
+  reset.reset = true;
+  run(0.01, true, reset);
+  EXPECT_EQ(data->servo.report.faults, 0u);
+  run(3.0, true, engage);
+  EXPECT_EQ(state(), MotionState::kEngaged);
+}
+
+TEST_F(LiveFixture, AnEstopParksAndDropsTheEnableWithinASecond) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  ASSERT_EQ(state(), MotionState::kEngaged);
+  io.estop = true;
+  const double at = t;
+  run(0.002, true);
+  EXPECT_TRUE(data->servo.report.faults & kFaultEstop);
+  EXPECT_EQ(state(), MotionState::kParking);
+  const double valve_off = run(1.0, true);
+  EXPECT_EQ(valve_off, 0.0);  // with the enable dropped, every valve command is null
+  EXPECT_GE(data->estop_at_s, at);
+  EXPECT_LE(data->estop_at_s - at, 0.001);
+}
+
+TEST_F(LiveFixture, AnOpenDoorRefusesTheEngageAndParksAMovingPlatform) {
+  io.door_closed = false;
+  LiveCommands engage;
+  engage.engage = true;
+  run(1.0, true, engage);
+  EXPECT_EQ(state(), MotionState::kParked);
+  EXPECT_EQ(data->counters.engage_refused, 1u);
+  io.door_closed = true;
+  run(3.0, true, engage);
+  ASSERT_EQ(state(), MotionState::kEngaged);
+  io.door_closed = false;
+  run(0.01, true);
+  EXPECT_TRUE(data->servo.report.faults & kFaultInterlock);
+  EXPECT_EQ(state(), MotionState::kParking);
+}
+
+TEST_F(LiveFixture, LateStepsAreCountedAndOnlyARunOfThemLatchesOverrun) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  IoInputs in;
+  IoOutputs out;
+  const double late = 2.0 * sim.controller().dt_s();
+  for (int i = 0; i < 4; ++i, t += 5e-4) {  // four late steps, then one on time: counted, not latched
+    io.read(in);
+    live_step(live, *data, t, in, {}, i < 3 ? late : std::nan(""), out);
+    io.write(out);
+  }
+  io.read(in);
+  live_step(live, *data, t, in, {}, 0.0, out);
+  EXPECT_EQ(data->counters.late_steps, 4u);  // NaN is late too
+  EXPECT_EQ(data->servo.report.faults & kFaultOverrun, 0u);
+  for (int i = 0; i < 5; ++i, t += 5e-4) {
+    io.read(in);
+    live_step(live, *data, t, in, {}, late, out);
+    io.write(out);
+  }
+  EXPECT_TRUE(data->servo.report.faults & kFaultOverrun);
+}
+
+TEST_F(LiveFixture, PauseResumeAndIntensityFadeAtTheConfiguredRate) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  ASSERT_EQ(data->gain, 1.0);
+  LiveCommands pause;
+  pause.pause = true;
+  run(0.5, true, pause);  // half the fade time: half way down
+  EXPECT_NEAR(data->gain, 0.5, 1e-9);
+  run(0.6, true);
+  EXPECT_EQ(data->gain, 0.0);
+  EXPECT_EQ(state(), MotionState::kEngaged);  // a pause is not a stop
+  LiveCommands resume;
+  resume.resume = true;
+  resume.intensity = 0.4;
+  run(2.0, true, resume);
+  EXPECT_NEAR(data->gain, 0.4, 1e-12);
+}
+
+TEST_F(LiveFixture, TheStepDoesNotAllocate) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  std::size_t allocations = 0;
+  {
+    test::AllocationCounter counter;
+    run(1.0, true);
+    allocations = counter.count();
+  }
+  EXPECT_EQ(allocations, 0u);
+}
+
+TEST(SkeletonDriver, ReadsNanWhenTheBusIsSilentAndNullsTheValvesWithoutEnable) {
+  examples::SkeletonDriver drv;
+  IoInputs in;
+  EXPECT_EQ(drv.read(in), Status::kNonFiniteInput);
+  EXPECT_TRUE(std::isnan(in.s_m(0)) && std::isnan(in.pressure_pa(3)));
+  EXPECT_TRUE(in.estop);  // an open chain
+  drv.image.fresh = true;
+  drv.image.length_counts = {500000, 510000};
+  drv.image.digital_in = 0xF;
+  drv.zero_m = Vector2(0.001, 0.0);
+  ASSERT_EQ(drv.read(in), Status::kOk);
+  EXPECT_NEAR(in.s_m(0), 0.499, 1e-12);
+  EXPECT_TRUE(!in.estop && in.interlocks_ok());
+  IoOutputs out;
+  out.valve = Vector2(0.5, -2.0);
+  out.enable = true;
+  drv.write(out);
+  EXPECT_EQ(drv.image.valve_counts[1], -32767);
+  out.enable = false;
+  drv.write(out);
+  EXPECT_EQ(drv.image.valve_counts[0], 0);
+  EXPECT_EQ(drv.image.digital_out, 0u);
+}
+
+}  // namespace
+}  // namespace loadersim

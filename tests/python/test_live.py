@@ -1,0 +1,293 @@
+"""loadersim-controller --live on real loopback sockets, started and stopped by each test: the lockstep replay
+against the same C++ planner and the simulator, the wall-clock replay against lockstep, a lost cue stream,
+garbage, signals, the e-stop and the interlocks (docs/live.md)."""
+
+from __future__ import annotations
+
+import json
+import os
+import signal
+import socket
+import subprocess
+import time
+
+import numpy as np
+import pytest
+
+import loadersim
+from loadersim import _core
+from loadersim.live import cue_lines, send
+
+RATE_HZ = 100.0
+LEAD_IN_S = 2.0  # cues at rest before the ride: the engage (about 0.6 s) and the fade-in happen on them
+
+
+def _free_port() -> int:
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+def _start(exe, root, out, *extra):
+    port = _free_port()
+    cmd = [str(exe), "--live", "--config", str(root / "configs" / "default.toml"), "--out", str(out)]
+    cmd += ["--listen", f"127.0.0.1:{port}", "--no-realtime", *extra]
+    proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
+    time.sleep(0.3)  # the socket is bound before the loop starts; give the process the time to get there
+    assert proc.poll() is None, proc.communicate()
+    return proc, ("127.0.0.1", port)
+
+
+def _finish(proc, timeout=60):
+    out, err = proc.communicate(timeout=timeout)
+    summary = json.loads(next(line for line in out.splitlines() if line.startswith('{"summary"')))["summary"]
+    return proc.returncode, summary, out, err
+
+
+def _log(path):
+    with open(path) as f:
+        lines = [line for line in f if not line.startswith("#")]
+    header = lines[0].strip().split(",")
+    data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
+    return {name: data[:, i] for i, name in enumerate(header)}
+
+
+@pytest.fixture(scope="module")
+def ride():
+    return loadersim.ride.synthetic(20.0)
+
+
+def _cues(ride):
+    """The lead-in at rest, then the ride, as cue datagrams at RATE_HZ."""
+    lines = cue_lines(ride, RATE_HZ)
+    n_lead = int(LEAD_IN_S * RATE_HZ)
+    rest = [f"{k + 1},{k / RATE_HZ:.6f},0,0,0,0,0,9.81".encode() for k in range(n_lead)]
+    shifted = []
+    for k, line in enumerate(lines):
+        f = line.decode().split(",")
+        f[0], f[1] = str(n_lead + k + 1), f"{(n_lead + k) / RATE_HZ:.6f}"
+        shifted.append(",".join(f).encode())
+    return rest + shifted
+
+
+@pytest.fixture(scope="module")
+def lockstep(exe, root, ride, tmp_path_factory):
+    out = tmp_path_factory.mktemp("lockstep") / "live.csv"
+    proc, to = _start(exe, root, out, "--lockstep", "--engage")
+    lines = _cues(ride)
+    sent = send(lines, to, RATE_HZ, realtime=False)
+    code, summary, _, err = _finish(proc)
+    return {"code": code, "summary": summary, "log": _log(out), "sent": sent, "err": err}
+
+
+def test_a_lockstep_replay_engages_tracks_and_logs_every_sample(lockstep):
+    s, log = lockstep["summary"], lockstep["log"]
+    assert lockstep["code"] == 0, lockstep["err"]
+    assert s["state"] == "PARKED" and s["faults"] == []  # the stream's end parks it, with nothing latched
+    assert s["datagrams"] == lockstep["sent"] == s["valid"] and sum(s["dropped"].values()) == 0
+    assert s["log_rows"] == s["samples"] == log["t_s"].size and s["log_drops"] == 0
+    np.testing.assert_allclose(log["t_s"], np.arange(log["t_s"].size) / 2000.0, atol=1e-9)  # t_s = k / rate
+    # ENGAGED from the end of the engage until the stream ended
+    t, state = log["t_s"], log["state"]
+    ride_part = (t >= 1.0) & (t <= LEAD_IN_S + 19.9)
+    assert np.all(state[ride_part] == 2)
+
+
+def test_lockstep_equals_the_same_planner_and_simulator_offline(lockstep):
+    # the planner's input is the logged cue times its gain; the same C++ planner and the closed loop run offline on
+    # it, with the same seed, start (PARKED, engage at 0) and configuration, must give the same lengths
+    log = lockstep["log"]
+    cfg = loadersim.Config.default()
+    sim = loadersim.Simulator(cfg)
+    omega = np.column_stack([log["cue_x"] * log["cue_gain"], log["cue_y"] * log["cue_gain"]])
+    from loadersim.planner import _LIMIT_KEYS, governor_limits
+
+    planner = _core.Planner()
+    lim = {k: list(v) for k, v in governor_limits(cfg).items() if k in _LIMIT_KEYS}
+    planner.configure(loadersim.Mechanism.default()._model, cfg.plan, 2000.0, lim)
+    out = planner.run(np.ascontiguousarray(omega))
+    ref = np.column_stack([log["s1_ref_m"], log["s4_ref_m"]])
+    assert np.max(np.abs(out["s"] - ref)) <= 1e-9
+    res = sim.run(log["t_s"], out["s"], out["s_dot"], out["s_ddot"], start="parked")
+    stop = int(np.argmax(log["state"] == 3)) if np.any(log["state"] == 3) else log["t_s"].size  # up to the park
+    s_live = np.column_stack([log["s1_m"], log["s4_m"]])[:stop]
+    assert np.max(np.abs(res.s[:stop] - s_live)) <= 1e-9
+
+
+def test_lockstep_follows_the_offline_plan_of_the_cues(lockstep, ride):
+    # against plan() of the ride the live controller was sent: the cues themselves (lead-in included) as a Ride,
+    # interpolated linearly to the loop rate as the cue stream does; plan()'s own cubic resampling of a 2 kHz ride
+    # is then the identity, and its lead-in is the cues' own
+    from loadersim.planner import plan
+    from loadersim.ride import Ride
+
+    rows = np.array([[float(x) for x in line.decode().split(",")] for line in _cues(ride)])
+    sent = Ride(rows[:, 1], rows[:, 2:5], rows[:, 5:8], ride.imu_point_m, source="the cues sent")
+    cfg = loadersim.Config.default()
+    cfg.plan.lead_in_s = 0.0
+    p = plan(sent.resample(2000.0, method="linear"), cfg=cfg)
+    log = lockstep["log"]
+    n = min(p.t.size, log["t_s"].size)
+    m = (log["t_s"][:n] >= 1.0) & (log["t_s"][:n] <= p.t[n - 1] - 0.5)  # engaged, before the stream's end
+    ref_live = np.column_stack([log["s1_ref_m"], log["s4_ref_m"]])[:n][m]
+    rms = np.sqrt(np.mean((ref_live - p.reference.s[:n][m]) ** 2, axis=0))
+    assert np.all(rms <= 0.05e-3), rms
+    print(f"lockstep against plan() of the cues: RMS {1e3 * rms} mm")
+
+
+def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride, lockstep, tmp_path):
+    out = tmp_path / "live.csv"
+    proc, to = _start(exe, root, out, "--engage")
+    lines = _cues(ride)
+    sent = send(lines, to, RATE_HZ, realtime=True)
+    time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)  # park, flush, exit
+    code, s, _, err = _finish(proc)
+    assert code == 0, err
+    assert sent == s["valid"] + sum(s["dropped"].values()) + s["kernel_drops"] + s["ring_drops"]
+    assert s["log_drops"] == 0 and s["log_rows"] == s["samples"]
+    log = _log(out)
+    t, state = log["t_s"], log["state"]
+    first_arrival = t[int(np.argmax(log["cue_age_s"] >= 0))]
+    ride_part = (t >= 1.0) & (t <= first_arrival + LEAD_IN_S + 19.5)
+    assert np.all(state[ride_part] == 2)
+    # tracking against the lockstep run: the wall-clock one plays each cue playback_delay_s after it arrived, and
+    # the first arrived (cue_age_s from −1 to ≥ 0) some time after the loop started
+    ls = lockstep["log"]
+    delay = loadersim.Config.default().live.playback_delay_s
+    first = t[int(np.argmax(log["cue_age_s"] >= 0))]
+    m = (ls["t_s"] >= LEAD_IN_S) & (ls["t_s"] <= LEAD_IN_S + 19.0)
+    for key in ("s1_m", "s4_m"):
+        wall = np.interp(ls["t_s"][m] + first + delay, t, log[key])
+        lock = ls[key][m]
+        assert np.sqrt(np.mean((wall - lock) ** 2)) <= 0.02 * np.std(lock), key
+    print(f"wall-clock replay: jitter p50/p99/p99.9/max {s['jitter_us']} us, late steps {s['late_steps']}")
+
+
+def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, ride, tmp_path):
+    out = tmp_path / "live.csv"
+    proc, to = _start(exe, root, out, "--engage", "--duration", "16")
+    lines = _cues(ride)[: int((LEAD_IN_S + 8.0) * RATE_HZ)]  # the stream stops at t = 10 s
+    t_sent = time.monotonic()
+    send(lines, to, RATE_HZ, realtime=True)
+    t_last = time.monotonic()
+    code, s, _, err = _finish(proc)
+    assert code == 1 and "cue_lost" in s["faults"] and s["state"] == "PARKED", err
+    log = _log(out)
+    t, state, age = log["t_s"], log["state"], log["cue_age_s"]
+    k_park = int(np.argmax(state == 3))
+    timeout = loadersim.Config.default().live.cue_timeout_s
+    # from the log: the park starts within the timeout plus one sample of the last cue's arrival
+    assert age[k_park] <= timeout + 1.0 / 2000 + 1e-9 and age[k_park] > timeout
+    # by the wall clock: the last cue left at t_last; the park began within the timeout plus 100 ms
+    assert t[k_park] - (t_last - t_sent) <= timeout + 0.1 + 0.5  # (+ the start-up before the first cue)
+    # the park is gentle: |a(O_k)| ≤ 0.3 g, from the logged lengths
+    mech = loadersim.Mechanism.default()
+    parked = int(np.argmax((state == 4) & (t > t[k_park])))
+    s_log = np.column_stack([log["s1_m"], log["s4_m"]])[k_park:parked]
+    dt = 1.0 / 2000
+    sd = np.gradient(s_log, dt, axis=0)
+    sdd = np.gradient(sd, dt, axis=0)
+    a = mech.motion(s_log, sd, sdd)["a_com"]
+    from scipy.signal import butter, sosfiltfilt
+
+    a = sosfiltfilt(butter(2, 50, fs=2000, output="sos"), a, axis=0)  # differentiated sensor-free lengths, 50 Hz
+    assert np.max(np.linalg.norm(a, axis=1)) <= 0.3 * 9.81
+
+
+def test_garbage_is_counted_and_never_crashes(exe, root, tmp_path):
+    out = tmp_path / "live.csv"
+    proc, to = _start(exe, root, out, "--engage", "--duration", "7")
+    rng = np.random.default_rng(5)
+    n = 0
+    t_end = time.monotonic() + 5.0
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        while time.monotonic() < t_end:
+            size = int(rng.integers(0, 700))
+            sock.sendto(rng.bytes(size), to)
+            n += 1
+    code, s, _, err = _finish(proc)
+    assert code == 0, err  # parked at the end, no fault: garbage is never a cue
+    assert s["valid"] == 0 and s["datagrams"] + s["kernel_drops"] + s["ring_drops"] >= 0.9 * n
+    assert s["datagrams"] == sum(s["dropped"].values())  # every datagram read is counted by reason
+    assert s["state"] == "PARKED"
+
+
+def test_two_signals_hold_and_one_parks_with_a_complete_log(exe, root, ride, tmp_path):
+    out = tmp_path / "hold.csv"
+    proc, to = _start(exe, root, out, "--engage")
+    send(_cues(ride)[:300], to, RATE_HZ, realtime=True)
+    proc.send_signal(signal.SIGINT)
+    time.sleep(0.2)  # two signals at once may arrive as one (a standard signal is not queued)
+    proc.send_signal(signal.SIGINT)
+    code, s, _, err = _finish(proc)
+    assert s["state"] == "HOLD" and code == 1, err  # not parked: the documented code for a stop that is not a park
+    log = _log(out)
+    assert log["t_s"].size == s["samples"] == s["log_rows"]
+
+
+def test_the_estop_parks_and_drops_the_enable_within_a_second(exe, root, ride, tmp_path):
+    out = tmp_path / "estop.csv"
+    proc, to = _start(exe, root, out, "--engage", "--lockstep", "--sim-estop-at", "3.0")
+    send(_cues(ride)[:600], to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 1 and "estop" in s["faults"], err
+    log = _log(out)
+    t, state, enable = log["t_s"], log["state"], log["enable"]
+    k = int(np.argmax(t >= 3.0))
+    assert state[k] == 3  # parking from the e-stop's sample
+    off = int(np.argmax(enable == 0))
+    assert 0 < t[off] - 3.0 <= 1.0
+    assert np.all(log["valve1"][off + 1 :] == 0) and np.all(log["valve4"][off + 1 :] == 0)
+
+
+def test_an_open_door_parks_a_moving_platform(exe, root, ride, tmp_path):
+    out = tmp_path / "door.csv"
+    proc, to = _start(exe, root, out, "--engage", "--lockstep", "--sim-door-open-at", "3.0")
+    send(_cues(ride)[:600], to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 1 and "interlock" in s["faults"] and s["state"] == "PARKED", err
+
+
+@pytest.mark.skipif(os.environ.get("LOADERSIM_SKIP_SLOW") == "1", reason="slow")
+def test_the_sender_command_line(exe, root, tmp_path):
+    out = tmp_path / "send.csv"
+    proc, to = _start(exe, root, out, "--lockstep")
+    from loadersim.cli import main
+
+    assert main(["send", "--to", f"{to[0]}:{to[1]}", "--duration", "3", "--lockstep"]) == 0
+    code, s, _, _ = _finish(proc)
+    assert s["valid"] == 301 and s["state"] == "PARKED" and code == 0  # never engaged: no ENGAGE was sent
+
+
+def test_the_log_rotates_by_size_and_loses_no_row(exe, root, ride, tmp_path):
+    out = tmp_path / "rot.csv"
+    proc, to = _start(exe, root, out, "--engage", "--lockstep", "--rotate-mb", "0.5")
+    send(_cues(ride)[:500], to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 0, err
+    files = [out, *sorted(tmp_path.glob("rot.csv.*"), key=lambda p: int(p.suffix[1:]))]
+    assert len(files) == s["log_files"] >= 5
+    t = np.concatenate([_log(f)["t_s"] for f in files])  # each file has the header
+    assert t.size == s["samples"] and np.allclose(np.diff(t), 5e-4)
+
+
+def test_a_full_disk_exits_3_naming_the_log(exe, root, ride):
+    proc, to = _start(exe, root, "/dev/full", "--engage", "--lockstep")
+    send(_cues(ride)[:100], to, RATE_HZ, realtime=False)
+    stdout, err = proc.communicate(timeout=60)
+    assert proc.returncode == 3 and "/dev/full" in err, err
+    assert '"log_drops": 0' in stdout  # the rows were not dropped: their write failed, and that is the error
+
+
+def test_pose_cues_bypass_the_chain(exe, root, tmp_path):
+    out = tmp_path / "pose.csv"
+    proc, to = _start(exe, root, out, "--engage", "--lockstep")
+    n = 400  # 4 s at 100 Hz: at rest for 2 s, then a 2° roll
+    lines = [f"{k + 1},{k / RATE_HZ:.6f},{np.radians(2.0) if k >= 200 else 0.0:.9g},0".encode() for k in range(n)]
+    send(lines, to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 0 and s["valid"] == n, err
+    log = _log(out)
+    at = (log["t_s"] > 3.6) & (log["t_s"] < 3.95)
+    assert np.allclose(log["roll_rad"][at], np.radians(2.0), atol=np.radians(0.05))
