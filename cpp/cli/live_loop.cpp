@@ -60,8 +60,9 @@ class CueSocket {
     if (colon == std::string::npos) return err = "--listen " + listen + ": expected HOST:PORT", false;
     const std::string host = listen.substr(0, colon);
     char* end = nullptr;
-    const long port = std::strtol(listen.c_str() + colon + 1, &end, 10);
-    if (*end != '\0' || port < 0 || port > 65535) return err = "--listen " + listen + ": bad port", false;
+    const char* digits = listen.c_str() + colon + 1;
+    const long port = std::strtol(digits, &end, 10);
+    if (end == digits || *end != '\0' || port < 1 || port > 65535) return err = "--listen " + listen + ": bad port", false;
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<std::uint16_t>(port));
@@ -206,23 +207,24 @@ struct Jitter {
   }
 };
 
-// The commands and cues of one datagram, applied to this sample.
-void take(const Datagram& g, const LiveParams& p, LiveData& d, LiveCommands& cmd) {
+// The commands and cues of one datagram, applied to this sample; true when it was a cue or pose the stream
+// accepted. Within one sample the later of two opposite commands wins (ENGAGE then PARK parks).
+bool take(const Datagram& g, const LiveParams& p, LiveData& d, LiveCommands& cmd) {
   const Message m = g.truncated ? Message{} : parse_message(g.data.data(), g.size, p.limits);
   if (m.kind == MessageKind::kCommand) {
     ++d.stream.offered;
     ++d.stream.valid;
     switch (m.command) {
-      case CommandKind::kEngage: cmd.engage = true; break;
-      case CommandKind::kPark: cmd.park = true; break;
+      case CommandKind::kEngage: cmd.engage = true, cmd.park = false; break;
+      case CommandKind::kPark: cmd.park = true, cmd.engage = false; break;
       case CommandKind::kReset: cmd.reset = true; break;
-      case CommandKind::kPause: cmd.pause = true; break;
-      case CommandKind::kResume: cmd.resume = true; break;
+      case CommandKind::kPause: cmd.pause = true, cmd.resume = false; break;
+      case CommandKind::kResume: cmd.resume = true, cmd.pause = false; break;
       case CommandKind::kIntensity: cmd.intensity = m.intensity; break;
     }
-    return;
+    return false;
   }
-  d.stream.offer(m, g.arrival_s);
+  return d.stream.offer(m, g.arrival_s);
 }
 
 struct Loop {
@@ -236,9 +238,10 @@ struct Loop {
   bool stopping = false, hold_exit = false;
   std::int64_t stop_at = -1;
   double estop_at_s = -1.0, door_open_at_s = -1.0;
+  bool wait_for_log = false;  // lockstep: wait for the writer instead of dropping a row (no deadline to keep)
 
   // One sample; returns false when the run is over.
-  bool sample(const LiveCommands& cmd_in, double last_step_s) {
+  bool sample(const LiveCommands& cmd_in, double last_step_s, double wake_late_s) {
     LiveCommands cmd = cmd_in;
     const int signals = g_signals.load();
     if (signals >= 2 && !hold_exit) cmd.hold = true, hold_exit = true;
@@ -250,7 +253,7 @@ struct Loop {
     IoInputs in;
     io.read(in);
     IoOutputs out;
-    live_step(live, d, t, in, cmd, last_step_s, out);
+    live_step(live, d, t, in, cmd, last_step_s, wake_late_s, out);
     io.write(out);
     LogRow r;
     r.t_s = t;
@@ -274,7 +277,9 @@ struct Loop {
     r.cue_age_s = std::isfinite(d.cue_age_s) ? d.cue_age_s : -1.0;
     r.cue_x = d.cue(0), r.cue_y = d.cue(1), r.cue_gain = d.gain;
     r.enable = out.enable ? 1 : 0;
-    log.push(r);  // a full ring is counted by the ring
+    if (wait_for_log)
+      while (log.size() >= log.capacity()) std::this_thread::sleep_for(std::chrono::microseconds(200));
+    log.push(r);  // in real time a full ring is counted by the ring: never waited for
     ++k;
     const MotionState s = d.servo.report.state;
     if (hold_exit) return false;
@@ -336,29 +341,36 @@ struct Counts {
   double t0 = 0;
 };
 
-// Lockstep: the loop advances to each cue's time; deterministic on a lossless stream.
+// Lockstep: the loop advances to each accepted cue's time; deterministic on a lossless stream. A cue arrives at the
+// loop time it is received at, so the watchdog and a sequence reset work as live; one cue advances the loop by at
+// most kMaxLockstepGap_s (a sender clock that jumps is a lost stream to the watchdog, not a hang).
+constexpr double kMaxLockstepGap_s = 1.0;
+
 void run_lockstep(const LiveArgs& args, Setup& u, Loop& loop, Counts& c) {
   LiveCommands pending;
   pending.engage = args.engage;
+  loop.wait_for_log = true;
   bool more = true;
   Datagram g;
+  const double dt = u.live.dt_s();
   while (more) {
     std::uint32_t kd = 0;
     const bool got = u.sock.receive(g, static_cast<int>(1000 * args.lockstep_idle_s), kd);
     if (kd > c.kernel_drops.load()) c.kernel_drops = kd;
     if (!got || g_signals.load() > 0) break;
     ++c.drained;
-    const Message m = g.truncated ? Message{} : parse_message(g.data.data(), g.size, u.lp.limits);
-    const bool timed = m.kind == MessageKind::kCue || m.kind == MessageKind::kPose;
-    if (timed) g.arrival_s = m.t_s;
-    take(g, u.lp, *u.data, pending);
-    while (timed && more && static_cast<double>(loop.k) * u.live.dt_s() <= m.t_s + 1e-9) {
-      more = loop.sample(pending, 0.0);
+    const double now = static_cast<double>(loop.k) * dt;
+    g.arrival_s = now;
+    if (!take(g, u.lp, *u.data, pending)) continue;
+    const double target = std::min(u.data->stream.loop_time_of(u.data->stream.newest_t_s()), now + kMaxLockstepGap_s);
+    while (more && static_cast<double>(loop.k) * dt <= target + 1e-9) {
+      if (args.duration_s > 0 && static_cast<double>(loop.k) * dt >= args.duration_s) loop.stopping = true;
+      more = loop.sample(pending, 0.0, 0.0);
       pending = LiveCommands{};
     }
   }
   loop.stopping = true;  // the stream ended (or a signal came): park
-  while (more) more = loop.sample(LiveCommands{}, 0.0);
+  while (more) more = loop.sample(LiveCommands{}, 0.0, 0.0);
 }
 
 // Wall clock: the receiver thread feeds the ring; the loop runs on absolute deadlines.
@@ -374,8 +386,9 @@ void run_wall(const LiveArgs& args, Setup& u, Loop& loop, Counts& c, SpscRing<Da
       cue_ring.push(g);  // a full ring is counted
     }
   });
+  try_realtime(args.realtime);  // the loop thread only: the receiver and the writer stay at normal priority
   const long dt_ns = static_cast<long>(std::llround(u.live.dt_s() * 1e9));
-  double last_step = 0.0;
+  double last_step = 0.0, wake_late = 0.0;
   bool more = true;
   while (more) {
     LiveCommands cmd;
@@ -384,13 +397,15 @@ void run_wall(const LiveArgs& args, Setup& u, Loop& loop, Counts& c, SpscRing<Da
     for (int i = 0; i < kMaxDatagramsPerSample && cue_ring.pop(g); ++i, ++c.drained) take(g, u.lp, *u.data, cmd);
     if (args.duration_s > 0 && static_cast<double>(loop.k) * u.live.dt_s() >= args.duration_s) loop.stopping = true;
     const double start = monotonic_s();
-    more = loop.sample(cmd, last_step);
+    more = loop.sample(cmd, last_step, wake_late);
     last_step = monotonic_s() - start;
     next.tv_nsec += dt_ns;
     while (next.tv_nsec >= 1000000000L) next.tv_nsec -= 1000000000L, ++next.tv_sec;
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &next, nullptr) == EINTR) {
+    }
     const double deadline = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);
-    c.jitter.add(monotonic_s() - deadline);
+    wake_late = monotonic_s() - deadline;  // judged by the next sample (live_step's overrun policy)
+    c.jitter.add(wake_late);
   }
   stop_rx = true;
   receiver.join();
@@ -428,16 +443,17 @@ void print_summary(const LiveArgs& args, const Setup& u, const Loop& loop, const
       "{\"summary\": {\"samples\": %lld, \"state\": \"%s\", \"faults\": [%s], \"datagrams\": %llu, \"valid\": %llu, "
       "\"dropped\": {%s}, \"sequence_resets\": %llu, \"kernel_drops\": %u, \"ring_drops\": %llu, \"log_rows\": %llu, "
       "\"log_drops\": %llu, \"log_files\": %d, \"governed_samples\": [%lld, %lld], \"late_steps\": %llu, "
-      "\"engage_refused\": %llu, \"extrapolated\": %llu, \"held\": %llu, \"jitter_us\": [%.0f, %.0f, %.0f, %.0f], "
-      "\"wall_s\": %.3f}}\n",
+      "\"missed_periods\": %llu, \"engage_refused\": %llu, \"extrapolated\": %llu, \"held\": %llu, \"jitter_us\": [%.0f, %.0f, %.0f, %.0f], "
+      "\"wall_s\": %.3f, \"t0_monotonic_s\": %.6f}}\n",
       static_cast<long long>(loop.k), to_string(rep.state), faults.c_str(), static_cast<unsigned long long>(c.drained),
       static_cast<unsigned long long>(cs.valid), drops.c_str(), static_cast<unsigned long long>(cs.sequence_resets),
       c.kernel_drops.load(), static_cast<unsigned long long>(cue_ring.dropped()),
       static_cast<unsigned long long>(file.rows()), static_cast<unsigned long long>(log_ring.dropped()), file.files(),
       static_cast<long long>(d.planner.counters.limited[0]), static_cast<long long>(d.planner.counters.limited[1]),
-      static_cast<unsigned long long>(d.counters.late_steps), static_cast<unsigned long long>(d.counters.engage_refused),
+      static_cast<unsigned long long>(d.counters.late_steps), static_cast<unsigned long long>(d.counters.missed_periods),
+      static_cast<unsigned long long>(d.counters.engage_refused),
       static_cast<unsigned long long>(cs.extrapolated), static_cast<unsigned long long>(cs.held), j.percentile_us(0.5),
-      j.percentile_us(0.99), j.percentile_us(0.999), 1e6 * j.max_s, monotonic_s() - c.t0);
+      j.percentile_us(0.99), j.percentile_us(0.999), 1e6 * j.max_s, monotonic_s() - c.t0, c.t0);
   std::fflush(stdout);
 }
 
@@ -466,7 +482,6 @@ int run_live(const LiveArgs& args, const FileConfig& cfg, const std::string& con
   });
   Loop loop{u->sim, u->live, u->io, *u->data, log_ring, {}, 0, false, false, -1, args.sim_estop_at_s, args.sim_door_open_at_s};
   Counts c;
-  if (!args.lockstep) try_realtime(args.realtime);
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);  // the loop's time zero: sample k is due at t0 + k·dt
   c.t0 = static_cast<double>(next.tv_sec) + 1e-9 * static_cast<double>(next.tv_nsec);

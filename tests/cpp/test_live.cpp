@@ -65,7 +65,7 @@ Message cue(std::uint32_t seq, double t, double wx, double wy) {
 }
 
 TEST(CueStream, OrdersInterpolatesAndCountsEveryDrop) {
-  CueStream s(CueStreamParams{0.02, 0.05});
+  CueStream s(CueStreamParams{0.02, 0.05, CueLimits{}});
   Vector2 v;
   bool pose = true;
   EXPECT_FALSE(s.sample(0.0, v, pose));
@@ -97,6 +97,39 @@ TEST(CueStream, OrdersInterpolatesAndCountsEveryDrop) {
   EXPECT_EQ(s.sequence_resets, 1u);
   ASSERT_TRUE(s.sample(0.320, v, pose));
   EXPECT_NEAR(v(0), 0.3, 1e-12);
+}
+
+TEST(CueStream, InterpolatesA100HzStreamAtEveryLoopSample) {
+  // a ramp sent at 100 Hz and played 20 ms late (two intervals): linear interpolation reproduces it exactly at
+  // every 2 kHz sample, with the bracketing pair found in the history, not the newest two
+  CueStream s(CueStreamParams{0.02, 0.05, CueLimits{}});
+  Vector2 v;
+  bool pose = false;
+  int checked = 0;
+  for (int k = 0; k < 4000; ++k) {
+    const double t = k * 5e-4;
+    if (k % 20 == 0) {
+      ASSERT_TRUE(s.offer(cue(static_cast<std::uint32_t>(k / 20), t, 0.5 * t, -0.25 * t), t));
+    }
+    if (t < 0.03) continue;
+    ASSERT_TRUE(s.sample(t, v, pose));
+    ASSERT_NEAR(v(0), 0.5 * (t - 0.02), 1e-12) << t;
+    ASSERT_NEAR(v(1), -0.25 * (t - 0.02), 1e-12) << t;
+    ++checked;
+  }
+  EXPECT_GT(checked, 3900);
+  EXPECT_EQ(s.extrapolated + s.held, 0u);
+}
+
+TEST(CueStream, ExtrapolationStaysInsideTheCueLimits) {
+  CueStream s(CueStreamParams{0.0, 0.05, CueLimits{}});
+  ASSERT_TRUE(s.offer(cue(1, 1.000000, 0.0, 0.0), 0.0));
+  ASSERT_TRUE(s.offer(cue(2, 1.000001, 9.9, 0.0), 1e-6));  // 1 µs apart: a slope of 1e7 rad/s²
+  Vector2 v;
+  bool pose = false;
+  ASSERT_TRUE(s.sample(0.04, v, pose));
+  EXPECT_EQ(v(0), 10.0);  // clamped to omega_max_radps
+  EXPECT_EQ(s.extrapolated, 1u);
 }
 
 TEST(SpscRing, CountsWhatItCannotHold) {
@@ -136,7 +169,7 @@ struct LiveFixture : ::testing::Test {
       IoInputs in;
       io.read(in);
       IoOutputs out;
-      live_step(live, *data, t, in, k == 0 ? first : LiveCommands{}, 0.0, out);
+      live_step(live, *data, t, in, k == 0 ? first : LiveCommands{}, 0.0, 0.0, out);
       io.write(out);
       if (!out.enable) valve_when_disabled = std::max(valve_when_disabled, out.valve.cwiseAbs().maxCoeff());
     }
@@ -187,6 +220,44 @@ TEST_F(LiveFixture, AnEstopParksAndDropsTheEnableWithinASecond) {
   EXPECT_LE(data->estop_at_s - at, 0.001);
 }
 
+TEST_F(LiveFixture, AReleasedEstopIsResetAndTheRigEngagesAgain) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  ASSERT_EQ(state(), MotionState::kEngaged);
+  io.estop = true;
+  run(1.5, true);
+  EXPECT_EQ(state(), MotionState::kOff);  // the enable dropped: valves null, HOLD then OFF, not a park left running
+  LiveCommands reset;
+  reset.reset = true;
+  run(0.01, true, reset);
+  EXPECT_TRUE(data->servo.report.faults & kFaultEstop);  // still pressed: the reset does not take
+  io.estop = false;
+  run(0.01, true, reset);
+  EXPECT_EQ(data->servo.report.faults, 0u);
+  EXPECT_LT(data->estop_at_s, 0.0);
+  run(4.0, true, engage);
+  EXPECT_EQ(state(), MotionState::kEngaged);
+  IoInputs in;
+  io.read(in);
+  IoOutputs out;
+  live_step(live, *data, t, in, {}, 0.0, 0.0, out);
+  EXPECT_TRUE(out.enable);
+}
+
+TEST_F(LiveFixture, AParkAndAQuietStreamDoNotLatchCueLostOnTheNextEngage) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  LiveCommands park;
+  park.park = true;
+  run(3.0, false, park);  // parked, then nothing sent for a while
+  ASSERT_EQ(state(), MotionState::kParked);
+  run(3.0, false, engage);
+  EXPECT_EQ(state(), MotionState::kEngaged);  // holds the middle, waiting for the first cue
+  EXPECT_EQ(data->servo.report.faults, 0u);
+}
+
 TEST_F(LiveFixture, AnOpenDoorRefusesTheEngageAndParksAMovingPlatform) {
   io.door_closed = false;
   LiveCommands engage;
@@ -212,18 +283,36 @@ TEST_F(LiveFixture, LateStepsAreCountedAndOnlyARunOfThemLatchesOverrun) {
   const double late = 2.0 * sim.controller().dt_s();
   for (int i = 0; i < 4; ++i, t += 5e-4) {  // four late steps, then one on time: counted, not latched
     io.read(in);
-    live_step(live, *data, t, in, {}, i < 3 ? late : std::nan(""), out);
+    live_step(live, *data, t, in, {}, i < 3 ? late : std::nan(""), 0.0, out);
     io.write(out);
   }
   io.read(in);
-  live_step(live, *data, t, in, {}, 0.0, out);
+  live_step(live, *data, t, in, {}, 0.0, 0.0, out);
   EXPECT_EQ(data->counters.late_steps, 4u);  // NaN is late too
   EXPECT_EQ(data->servo.report.faults & kFaultOverrun, 0u);
   for (int i = 0; i < 5; ++i, t += 5e-4) {
     io.read(in);
-    live_step(live, *data, t, in, {}, late, out);
+    live_step(live, *data, t, in, {}, late, 0.0, out);
     io.write(out);
   }
+  EXPECT_TRUE(data->servo.report.faults & kFaultOverrun);
+}
+
+TEST_F(LiveFixture, AStalledLoopLatchesOverrunAtOnceAndJitterIsOnlyCounted) {
+  LiveCommands engage;
+  engage.engage = true;
+  run(3.0, true, engage);
+  IoInputs in;
+  IoOutputs out;
+  for (int i = 0; i < 50; ++i, t += 5e-4) {  // woken 1.5 ms late, again and again: counted, not a fault
+    io.read(in);
+    live_step(live, *data, t, in, {}, 0.0, 1.5e-3, out);
+    io.write(out);
+  }
+  EXPECT_EQ(data->counters.missed_periods, 150u);
+  EXPECT_EQ(data->servo.report.faults, 0u);
+  io.read(in);
+  live_step(live, *data, t, in, {}, 0.0, 0.3, out);  // a 300 ms stall
   EXPECT_TRUE(data->servo.report.faults & kFaultOverrun);
 }
 

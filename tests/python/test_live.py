@@ -168,7 +168,6 @@ def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, 
     out = tmp_path / "live.csv"
     proc, to = _start(exe, root, out, "--engage", "--duration", "16")
     lines = _cues(ride)[: int((LEAD_IN_S + 8.0) * RATE_HZ)]  # the stream stops at t = 10 s
-    t_sent = time.monotonic()
     send(lines, to, RATE_HZ, realtime=True)
     t_last = time.monotonic()
     code, s, _, err = _finish(proc)
@@ -179,8 +178,9 @@ def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, 
     timeout = loadersim.Config.default().live.cue_timeout_s
     # from the log: the park starts within the timeout plus one sample of the last cue's arrival
     assert age[k_park] <= timeout + 1.0 / 2000 + 1e-9 and age[k_park] > timeout
-    # by the wall clock: the last cue left at t_last; the park began within the timeout plus 100 ms
-    assert t[k_park] - (t_last - t_sent) <= timeout + 0.1 + 0.5  # (+ the start-up before the first cue)
+    # by the wall clock (CLOCK_MONOTONIC in both processes): the last cue left at t_last; the park began, at loop
+    # time t[k_park] after the loop's time zero, within the timeout plus 100 ms
+    assert s["t0_monotonic_s"] + t[k_park] - t_last <= timeout + 0.1
     # the park is gentle: |a(O_k)| ≤ 0.3 g, from the logged lengths
     mech = loadersim.Mechanism.default()
     parked = int(np.argmax((state == 4) & (t > t[k_park])))
@@ -291,3 +291,25 @@ def test_pose_cues_bypass_the_chain(exe, root, tmp_path):
     log = _log(out)
     at = (log["t_s"] > 3.6) & (log["t_s"] < 3.95)
     assert np.allclose(log["roll_rad"][at], np.radians(2.0), atol=np.radians(0.05))
+
+
+def test_a_long_lockstep_replay_waits_for_the_log_and_loses_no_row(exe, root, tmp_path):
+    # lockstep runs faster than real time: it waits for the log writer instead of dropping rows
+    out = tmp_path / "long.csv"
+    proc, to = _start(exe, root, out, "--lockstep", "--engage")
+    from loadersim.cli import main
+
+    assert main(["send", "--to", f"{to[0]}:{to[1]}", "--duration", "60", "--lockstep"]) == 0
+    code, s, _, err = _finish(proc, timeout=300)
+    assert code == 0 and s["log_drops"] == 0 and s["log_rows"] == s["samples"] > 120_000, err
+
+
+def test_a_refused_cue_does_not_move_lockstep_time(exe, root, tmp_path):
+    out = tmp_path / "dup.csv"
+    proc, to = _start(exe, root, out, "--lockstep", "--engage")
+    lines = [f"{k},{k / RATE_HZ:.6f},0,0,0,0,0,9.81".encode() for k in range(300)]
+    lines.insert(150, b"149,20.0,0,0,0,0,0,9.81")  # a duplicate seq with a time far ahead: dropped, and ignored
+    send(lines, to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 0 and s["dropped"]["duplicate"] == 1, err
+    assert s["samples"] < 2000 * 5.0  # 3 s of cues and the park, not 20 s

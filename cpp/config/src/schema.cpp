@@ -448,6 +448,8 @@ void live(std::vector<Field>& out) {
          lv(&LiveParams::estop_enable_delay_s));
   t.integer("overrun_consecutive", closed(1, 1000), "this many late steps in a row latch overrun (each one is counted)",
             [](P& c) -> int& { return c.live.overrun_consecutive; });
+  t.real("stall_limit_s", "s", left_open(0, 1), "a wake-up later than this (the loop stalled) latches overrun at once",
+         lv(&LiveParams::stall_limit_s));
   t.real("cue_omega_max_radps", "rad/s", left_open(0, 100), "a cue's rate beyond this is dropped as out of range",
          lim(&CueLimits::omega_max_radps));
   t.real("cue_force_max_mps2", "m/s2", left_open(0, 1000), "a cue's specific force beyond this is dropped as out of range",

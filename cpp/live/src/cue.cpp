@@ -22,6 +22,7 @@ const char* to_string(Drop reason) noexcept {
 namespace {
 
 constexpr std::size_t kMaxFields = 8;
+constexpr double kMaxTime_s = 1e7;  // a sender clock past 116 days is not a simulation's
 
 Message invalid(Drop why) noexcept {
   Message m;
@@ -38,6 +39,10 @@ bool same(const char* p, std::size_t n, const char* word) noexcept {
 bool number(const char* p, const char* end, double& out) noexcept {
   if (p == end) return false;
   const auto r = std::from_chars(p, end, out, std::chars_format::general);
+  if (r.ec == std::errc::result_out_of_range && r.ptr == end) {  // 1e400: a number, too large for a double
+    out = std::numeric_limits<double>::infinity();                  // (refused as out of range below)
+    return true;
+  }
   return r.ec == std::errc() && r.ptr == end;
 }
 
@@ -46,8 +51,10 @@ bool number(const char* p, const char* end, double& out) noexcept {
 Message parse_message(const char* data, std::size_t size, const CueLimits& lim) noexcept {
   if (data == nullptr || size == 0 || size > 512) return invalid(Drop::kMalformed);
   std::size_t n = size;
-  if (data[n - 1] == '\n') --n;
-  if (n > 0 && data[n - 1] == '\r') --n;
+  if (data[n - 1] == '\n') {  // one "\n" or "\r\n" may end the line
+    --n;
+    if (n > 0 && data[n - 1] == '\r') --n;
+  }
   if (n == 0) return invalid(Drop::kMalformed);
   for (std::size_t i = 0; i < n; ++i) {  // printable ASCII only: a NUL or a control byte is malformed
     const unsigned char c = static_cast<unsigned char>(data[i]);
@@ -93,13 +100,15 @@ Message parse_message(const char* data, std::size_t size, const CueLimits& lim) 
   const auto r = std::from_chars(fields[0], ends[0], seq);
   if (r.ec != std::errc() || r.ptr != ends[0] || fields[0] == ends[0]) return invalid(Drop::kMalformed);
   double v[kMaxFields] = {};
-  bool finite = true;
+  bool finite = true, huge = false;
   for (std::size_t i = 1; i < count; ++i) {
     if (!number(fields[i], ends[i], v[i])) return invalid(Drop::kMalformed);
-    finite = finite && std::isfinite(v[i]);
+    const bool spelled_inf = std::isinf(v[i]) && (fields[i][0] == 'i' || fields[i][1] == 'i');  // "inf", "-inf"
+    finite = finite && (std::isfinite(v[i]) || !spelled_inf) && !std::isnan(v[i]);
+    huge = huge || std::isinf(v[i]);
   }
   if (!finite) return invalid(Drop::kNonFinite);
-  if (v[1] < 0) return invalid(Drop::kOutOfRange);
+  if (huge || v[1] < 0 || v[1] > kMaxTime_s) return invalid(Drop::kOutOfRange);
   m.seq = seq;
   m.t_s = v[1];
   if (count == 8) {
@@ -128,29 +137,24 @@ bool CueStream::offer(const Message& m, double arrival_s) noexcept {
   const bool pose = m.kind == MessageKind::kPose;
   bool reset = false;
   if (count_ > 0) {
-    const bool restarted = m.seq == 0 || (m.seq < last_seq_ && last_seq_ - m.seq > 1000);
-    if (restarted && m.seq != last_seq_) {
+    const Point& newest = at(count_ - 1);
+    const bool seq_fell = m.seq == 0 || (m.seq < last_seq_ && last_seq_ - m.seq > 1000);
+    if (seq_fell && m.seq != last_seq_ && m.t_s < newest.t_s) {  // seq and time both restarted
       reset = true;
       ++sequence_resets;
     } else if (m.seq == last_seq_) {
       ++dropped[static_cast<std::size_t>(Drop::kDuplicate)];
       return false;
-    } else if (m.seq < last_seq_ || m.t_s <= b_.t_s) {
+    } else if (m.seq < last_seq_ || m.t_s <= newest.t_s) {
       ++dropped[static_cast<std::size_t>(Drop::kOutOfOrder)];
       return false;
     }
   }
-  const Point p{m.t_s, Vector2(m.value[0], m.value[1]), pose};
   if (count_ == 0 || reset) offset_s_ = arrival_s - m.t_s;
-  if (count_ == 0 || reset || b_.pose != pose) {  // a new start: interpolation begins afresh
-    a_ = p;
-    b_ = p;
-    count_ = 1;
-  } else {
-    a_ = b_;
-    b_ = p;
-    count_ = 2;
-  }
+  if (count_ > 0 && (reset || at(count_ - 1).pose != pose)) count_ = 0;  // a new start: no interpolation across it
+  head_ = (head_ + 1) % kHistory;
+  hist_[static_cast<std::size_t>(head_)] = Point{m.t_s, Vector2(m.value[0], m.value[1]), pose};
+  count_ = std::min(count_ + 1, kHistory);
   last_seq_ = m.seq;
   last_arrival_s_ = arrival_s;
   ++valid;
@@ -159,25 +163,36 @@ bool CueStream::offer(const Message& m, double arrival_s) noexcept {
 
 bool CueStream::sample(double t_s, Vector2& out, bool& pose) noexcept {
   if (count_ == 0) return false;
-  pose = b_.pose;
+  const Point& newest = at(count_ - 1);
+  pose = newest.pose;
   const double tq = t_s - offset_s_ - params_.playback_delay_s;  // sender time to play
-  if (count_ == 1 || tq <= a_.t_s) {
-    out = count_ == 1 || tq >= b_.t_s ? b_.v : a_.v;
-    if (count_ == 1 && tq > b_.t_s) ++(tq - b_.t_s > params_.horizon_s ? held : extrapolated);
+  if (tq <= at(0).t_s) {
+    out = at(0).v;
     return true;
   }
-  const double span = b_.t_s - a_.t_s;
-  double x = (tq - a_.t_s) / span;
-  if (tq > b_.t_s) {
-    const double over = tq - b_.t_s;
-    if (over > params_.horizon_s) {
-      x = 1.0 + params_.horizon_s / span;
-      ++held;
-    } else {
-      ++extrapolated;
-    }
+  if (tq <= newest.t_s) {  // the pair around the play time, searched from the newest
+    int i = count_ - 1;
+    while (i > 0 && at(i - 1).t_s >= tq) --i;
+    const Point& a = at(i - 1);
+    const Point& b = at(i);
+    out = a.v + (tq - a.t_s) / (b.t_s - a.t_s) * (b.v - a.v);
+    return true;
   }
-  out = a_.v + x * (b_.v - a_.v);
+  double over = tq - newest.t_s;
+  if (count_ < 2 || over > params_.horizon_s) {  // past the horizon: held where the extrapolation reached it
+    over = params_.horizon_s;
+    ++held;
+  } else {
+    ++extrapolated;
+  }
+  if (count_ < 2) {
+    out = newest.v;  // nothing to extrapolate from: held
+  } else {
+    const Point& a = at(count_ - 2);
+    out = newest.v + over / (newest.t_s - a.t_s) * (newest.v - a.v);
+  }
+  const double bound = pose ? params_.limits.angle_max_rad : params_.limits.omega_max_radps;
+  out = out.cwiseMax(-bound).cwiseMin(bound);  // a wild slope between two close cues stays inside the cue limits
   return true;
 }
 

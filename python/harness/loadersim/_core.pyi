@@ -1117,6 +1117,12 @@ class LiveParams:
     @playback_delay_s.setter
     def playback_delay_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def stall_limit_s(self) -> float:
+        ...
+    @stall_limit_s.setter
+    def stall_limit_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ConfigParams:
     """
     C++ config::ConfigParams (cpp/config/schema.hpp): every section of a configuration

@@ -23,8 +23,8 @@ def parse_address(text: str) -> tuple[str, int]:
 
 
 def cue_lines(ride: Ride, rate_hz: float = 100.0, stop_at_s: float | None = None) -> list[bytes]:
-    """The ride as cue datagrams at `rate_hz`, seq from 1, t_s from 0, up to `stop_at_s` (default: the whole
-    ride)."""
+    """The ride as cue datagrams at `rate_hz`, seq and t_s from 0 (a sender that starts again at 0 is recognised
+    as restarted), up to `stop_at_s` (default: the whole ride)."""
     if not (np.isfinite(rate_hz) and 1.0 <= rate_hz <= 2000.0):
         raise ValueError(f"--rate-hz must be in [1, 2000], got {rate_hz}")
     r = ride.resample(rate_hz)
@@ -53,7 +53,7 @@ def send(
         for k, line in enumerate(lines):
             s.sendto(line, to)
             sent += 1
-            if realtime:
+            if realtime and k + 1 < len(lines):  # no wait after the last: the caller times the end
                 delay = t0 + (k + 1) / rate_hz - time.monotonic()
                 if delay > 0:
                     time.sleep(delay)

@@ -52,26 +52,35 @@ Message parse_message(const char* data, std::size_t size, const CueLimits& limit
 
 /// Timing of the stream (the [live] section).
 struct CueStreamParams {
-  double playback_delay_s = 0.02;  // cues play this much after they arrive: one interval at 50 Hz to interpolate
+  double playback_delay_s = 0.02;  // cues play this much after they arrive: room to interpolate between two
   double horizon_s = 0.05;         // beyond the newest cue, extrapolate at most this far, then hold (counted)
+  CueLimits limits;                // an extrapolated value stays inside these
 };
 
 /// The cue stream: accepts valid cues and poses in order, maps the sender's clock onto the loop's, and
-/// interpolates to any loop time. Counters say what happened to every datagram it was given.
+/// interpolates to any loop time between the newest kHistory points. Counters say what happened to every
+/// datagram it was given.
 class CueStream {
  public:
+  static constexpr int kHistory = 16;  // points kept: 160 ms at 100 Hz, far more than any playback delay needs
+
   explicit CueStream(const CueStreamParams& params = {}) : params_(params) {}
 
   /// Offers a parsed message (cue or pose) that arrived at loop time `arrival_s`. False (and counted) when it is
-  /// invalid, out of order or a duplicate. A seq that falls back by more than 1000, or to 0, is a sequence
-  /// reset (the sender restarted): accepted, the clock mapping re-made, counted.
+  /// invalid, out of order or a duplicate. A seq that falls back to 0, or by more than 1000, with a time that
+  /// falls back too, is a sequence reset (the sender restarted): accepted, the clock mapping re-made, counted.
   bool offer(const Message& m, double arrival_s) noexcept;
   /// The stream's value at loop time t_s: ω_x, ω_y of a cue (rad/s), or roll, pitch of a pose (rad), in `out`;
-  /// `pose` says which. False before the first valid cue.
+  /// `pose` says which. Linear between the two points around the play time; before the oldest point held, past
+  /// the newest extrapolated up to the horizon (within CueLimits), then held. False before the first valid cue.
   bool sample(double t_s, Vector2& out, bool& pose) noexcept;
   /// Loop time since the newest valid cue arrived (infinite before the first).
   double age_s(double t_s) const noexcept;
+  /// The loop time a sender time plays at (without the playback delay).
+  double loop_time_of(double sender_t_s) const noexcept { return sender_t_s + offset_s_; }
   bool started() const noexcept { return count_ > 0; }
+  /// The sender time of the newest valid point (0 before the first).
+  double newest_t_s() const noexcept { return count_ > 0 ? at(count_ - 1).t_s : 0.0; }
 
   // ---- counters ----
   std::uint64_t offered = 0;                                   // every message given to offer()
@@ -87,9 +96,11 @@ class CueStream {
     Vector2 v = Vector2::Zero();
     bool pose = false;
   };
+  const Point& at(int i) const noexcept { return hist_[static_cast<std::size_t>((head_ - count_ + 1 + i + kHistory) % kHistory)]; }
   CueStreamParams params_;
-  Point a_, b_;          // the two newest valid points, a_ older
-  int count_ = 0;        // valid points held (0, 1, 2)
+  std::array<Point, kHistory> hist_{};  // a ring of the newest points; at(count_ − 1) is the newest
+  int head_ = kHistory - 1;
+  int count_ = 0;
   std::uint32_t last_seq_ = 0;
   double offset_s_ = 0;  // loop time − sender time, set at the first cue and at each sequence reset
   double last_arrival_s_ = 0;

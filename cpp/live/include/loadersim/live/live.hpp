@@ -9,9 +9,11 @@
 //   - no valid cue for cue_timeout_s: cue_lost is latched, the cue fades out, the platform parks; later cues do
 //     not re-engage it: RESET (in PARKED) and then ENGAGE do;
 //   - the e-stop input: estop latched, a park at once (category 1 stop), the enable output dropped
-//     estop_enable_delay_s later (≤ 1 s) or when PARKED, whichever is first. The category 0 stop (power off) is
-//     hard-wired, outside this software;
-//   - an interlock opened while ENGAGING or ENGAGED: interlock latched, a park.
+//     estop_enable_delay_s later (≤ 1 s) or when PARKED, whichever is first; the supervisor then goes to HOLD
+//     and OFF. With the e-stop released, RESET (in PARKED or OFF) and ENGAGE start again. The category 0 stop
+//     (power off) is hard-wired, outside this software;
+//   - an interlock opened while ENGAGING or ENGAGED: interlock latched, a park;
+//   - the overrun policy: see live_step.
 #pragma once
 
 #include <array>
@@ -32,6 +34,7 @@ struct LiveParams {
   double fade_time_s = 1.0;               // a fade from 0 to full cue gain takes this long
   double estop_enable_delay_s = 0.5;      // the enable drops this long after an e-stop, ≤ 1 s
   int overrun_consecutive = 5;            // this many consecutive late steps latch `overrun` (one is counted only)
+  double stall_limit_s = 0.02;            // a wake-up later than this (the loop stalled) latches `overrun` at once
   CueLimits limits;
 };
 
@@ -60,6 +63,8 @@ struct LiveCounters {
   std::uint64_t samples = 0;
   std::uint64_t engage_refused = 0;     // ENGAGE while an interlock was open or a fault latched
   std::uint64_t late_steps = 0;         // steps longer than the overrun budget
+  std::uint64_t missed_periods = 0;     // whole periods the loop woke up late by
+  double worst_wake_late_s = 0.0;
   std::uint64_t plan_failures = 0;      // planner steps that failed (the last good reference held)
   std::uint64_t commands = 0;
 };
@@ -73,7 +78,8 @@ struct LiveData {
   double intensity = 1.0;   // what the gain goes to while cues flow
   bool paused = false;
   bool armed = false;       // the watchdog: armed at the first valid cue while engaged
-  double estop_at_s = -1.0; // loop time of the e-stop, or −1
+  double estop_at_s = -1.0; // loop time of the e-stop, or −1 (cleared by a RESET once it is released)
+  bool disabled = false;    // the enable is off (after an e-stop): the supervisor is taken to OFF
   int late_run = 0;         // consecutive late steps
   LiveCounters counters;
   // ---- the last sample, for the log ----
@@ -88,10 +94,15 @@ struct LiveData {
 /// parameters are copied in).
 void live_reset(const LiveController& live, LiveData& data, const Vector2& s_meas);
 
-/// One sample at loop time t_s: `in` from IoDriver::read, the commands of this sample and the measured duration
-/// of the last step; `out` for IoDriver::write. Returns the servo step's status (kOk, or a non-finite input the
-/// supervisor holds against).
+/// One sample at loop time t_s: `in` from IoDriver::read, the commands of this sample, the measured duration of
+/// the last step's computation and how late this sample woke up (0 in lockstep and simulation); `out` for
+/// IoDriver::write. Returns the servo step's status (kOk, or a non-finite input the supervisor holds against).
+///
+/// The overrun policy: a computation longer than [supervisor] overrun_budget_s (NaN or negative too) is a late
+/// step, counted; overrun_consecutive of them in a row latch `overrun`. A wake-up later than stall_limit_s (the
+/// loop stalled) latches it at once. Shorter wake-up delays are counted as missed periods: the jitter of a
+/// machine without real-time priority, not a fault.
 Status live_step(const LiveController& live, LiveData& data, double t_s, const IoInputs& in, const LiveCommands& cmd,
-                 double last_step_duration_s, IoOutputs& out) noexcept;
+                 double last_step_duration_s, double wake_late_s, IoOutputs& out) noexcept;
 
 }  // namespace loadersim
