@@ -5,6 +5,10 @@
 //                          exact, the mechanism from its dynamics map once per step); BM_PlantStepRk4 the same
 //                          with the reference RK4
 //   BM_SimulatorRealTimeFactor  a 10 s closed-loop run; counter real_time_factor = simulated s per wall s
+//   BM_PlanStep            one sample of the C++ planner (filters, RK4 of (3.3), forward, washout, clamp,
+//                          inverse, governor) on a moving cue
+//   BM_LiveStep            one sample of the live controller (cue stream, planner, supervised servo) with the
+//                          simulated I/O read and written: what --live does per sample, sockets aside
 // `bench_loop --percentiles N` times N servo steps one by one (steady_clock) and prints median, p99, p99.9,
 // max in ns; `bench_loop --steps N` just runs N servo steps (for instruction counts under callgrind).
 #include <benchmark/benchmark.h>
@@ -15,8 +19,10 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <memory>
 #include <vector>
 
+#include "loadersim/live/live.hpp"
 #include "loadersim/sim/simulator.hpp"
 
 namespace {
@@ -101,9 +107,65 @@ void BM_SimulatorRealTimeFactor(benchmark::State& state) {
       benchmark::Counter(10.0 * static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 
+void BM_PlanStep(benchmark::State& state) {
+  const ServoModel model;
+  const Supervisor sup;
+  std::array<GovernorLimits, 2> lim{};
+  (void)planner_limits(model, sup.params(), PlanParams{}, lim);
+  Planner planner;
+  (void)planner.configure(model.mechanism(), PlanParams{}, 2000.0, lim);
+  PlannerData d;
+  reset(planner, d);
+  double t = 0;
+  for (auto _ : state) {
+    t += 5e-4;
+    benchmark::DoNotOptimize(plan_step(planner, d, Vector2(0.05 * std::sin(4.0 * t), -0.04 * std::cos(7.0 * t))));
+    benchmark::DoNotOptimize(d.s);
+  }
+}
+
+void BM_LiveStep(benchmark::State& state) {
+  const Simulator sim;
+  std::array<GovernorLimits, 2> lim{};
+  (void)planner_limits(sim.controller().model(), sim.supervisor().params(), PlanParams{}, lim);
+  Planner planner;
+  (void)planner.configure(sim.controller().model().mechanism(), PlanParams{}, 2000.0, lim);
+  LiveController live;
+  (void)live.configure(sim.supervisor(), planner, LiveParams{});
+  SimulatedIo io;
+  (void)io.start(sim, sim.supervisor().park_lengths());
+  auto d = std::make_unique<LiveData>();
+  live_reset(live, *d, sim.supervisor().park_lengths());
+  double t = 0;
+  std::uint32_t seq = 0;
+  LiveCommands engage;
+  engage.engage = true;
+  IoInputs in;
+  IoOutputs out;
+  Message m;
+  m.kind = MessageKind::kCue;
+  for (int k = 0; k < 8000; ++k, t += 5e-4) {  // engaged, the cues flowing, before the timing starts
+    if (k % 20 == 0) m.seq = ++seq, m.t_s = t, m.value = {0.02 * std::sin(3 * t), 0.01, 0, 0, 0, 9.81}, d->stream.offer(m, t);
+    io.read(in);
+    live_step(live, *d, t, in, k == 0 ? engage : LiveCommands{}, 0.0, 0.0, out);
+    io.write(out);
+  }
+  int k = 0;
+  for (auto _ : state) {
+    if (++k % 20 == 0) m.seq = ++seq, m.t_s = t, m.value = {0.02 * std::sin(3 * t), 0.01, 0, 0, 0, 9.81}, d->stream.offer(m, t);
+    io.read(in);
+    benchmark::DoNotOptimize(live_step(live, *d, t, in, LiveCommands{}, 0.0, 0.0, out));
+    io.write(out);
+    t += 5e-4;
+  }
+  state.counters["engaged"] = d->servo.report.state == MotionState::kEngaged ? 1 : 0;
+}
+
 BENCHMARK(BM_ServoStep)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlantStep)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_PlantStepRk4)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_PlanStep)->Repetitions(9)->ReportAggregatesOnly(true);
+BENCHMARK(BM_LiveStep)->Repetitions(9)->ReportAggregatesOnly(true);
 BENCHMARK(BM_SimulatorRealTimeFactor)->Repetitions(3)->ReportAggregatesOnly(true)->Unit(benchmark::kMillisecond);
 
 int percentiles(long n) {
