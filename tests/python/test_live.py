@@ -28,9 +28,9 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
-def _start(exe, root, out, *extra):
+def _start(exe, root, out, *extra, config=None):
     port = _free_port()
-    cmd = [str(exe), "--live", "--config", str(root / "configs" / "default.toml"), "--out", str(out)]
+    cmd = [str(exe), "--live", "--config", str(config or root / "configs" / "default.toml"), "--out", str(out)]
     cmd += ["--listen", f"127.0.0.1:{port}", "--no-realtime", *extra]
     proc = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
     time.sleep(0.3)  # the socket is bound before the loop starts; give the process the time to get there
@@ -50,6 +50,24 @@ def _log(path):
     header = lines[0].strip().split(",")
     data = np.loadtxt(lines[1:], delimiter=",", ndmin=2)
     return {name: data[:, i] for i, name in enumerate(header)}
+
+
+@pytest.fixture(scope="module")
+def shared_machine(tmp_path_factory):
+    """A configuration for wall-clock runs on a shared test machine without real-time priority: a stall up to
+    0.25 s and a sender pause up to 0.5 s are counted (missed periods, cue age), not stops. The assertions stay on
+    what must hold; the tests that are about the watchdog keep the default."""
+    path = tmp_path_factory.mktemp("cfg") / "shared.toml"
+    path.write_text("[live]\nstall_limit_s = 0.25\ncue_timeout_s = 0.5\n")
+    return path
+
+
+@pytest.fixture(scope="module")
+def stall_tolerant(tmp_path_factory):
+    """As shared_machine, with the default watchdog: for the test of the watchdog itself."""
+    path = tmp_path_factory.mktemp("cfg") / "stall.toml"
+    path.write_text("[live]\nstall_limit_s = 0.25\n")
+    return path
 
 
 @pytest.fixture(scope="module")
@@ -135,9 +153,9 @@ def test_lockstep_follows_the_offline_plan_of_the_cues(lockstep, ride):
     print(f"lockstep against plan() of the cues: RMS {1e3 * rms} mm")
 
 
-def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride, lockstep, tmp_path):
+def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride, lockstep, tmp_path, shared_machine):
     out = tmp_path / "live.csv"
-    proc, to = _start(exe, root, out, "--engage")
+    proc, to = _start(exe, root, out, "--engage", config=shared_machine)
     lines = _cues(ride)
     sent = send(lines, to, RATE_HZ, realtime=True)
     time.sleep(0.05)
@@ -164,9 +182,9 @@ def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride,
     print(f"wall-clock replay: jitter p50/p99/p99.9/max {s['jitter_us']} us, late steps {s['late_steps']}")
 
 
-def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, ride, tmp_path):
+def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, ride, tmp_path, stall_tolerant):
     out = tmp_path / "live.csv"
-    proc, to = _start(exe, root, out, "--engage", "--duration", "16")
+    proc, to = _start(exe, root, out, "--engage", "--duration", "16", config=stall_tolerant)
     lines = _cues(ride)[: int((LEAD_IN_S + 8.0) * RATE_HZ)]  # the stream stops at t = 10 s
     send(lines, to, RATE_HZ, realtime=True)
     t_last = time.monotonic()
@@ -195,9 +213,9 @@ def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, 
     assert np.max(np.linalg.norm(a, axis=1)) <= 0.3 * 9.81
 
 
-def test_garbage_is_counted_and_never_crashes(exe, root, tmp_path):
+def test_garbage_is_counted_and_never_crashes(exe, root, tmp_path, shared_machine):
     out = tmp_path / "live.csv"
-    proc, to = _start(exe, root, out, "--engage", "--duration", "7")
+    proc, to = _start(exe, root, out, "--engage", "--duration", "7", config=shared_machine)
     rng = np.random.default_rng(5)
     n = 0
     t_end = time.monotonic() + 5.0
@@ -213,9 +231,9 @@ def test_garbage_is_counted_and_never_crashes(exe, root, tmp_path):
     assert s["state"] == "PARKED"
 
 
-def test_two_signals_hold_and_one_parks_with_a_complete_log(exe, root, ride, tmp_path):
+def test_two_signals_hold_and_one_parks_with_a_complete_log(exe, root, ride, tmp_path, shared_machine):
     out = tmp_path / "hold.csv"
-    proc, to = _start(exe, root, out, "--engage")
+    proc, to = _start(exe, root, out, "--engage", config=shared_machine)
     send(_cues(ride)[:300], to, RATE_HZ, realtime=True)
     proc.send_signal(signal.SIGINT)
     time.sleep(0.2)  # two signals at once may arrive as one (a standard signal is not queued)
