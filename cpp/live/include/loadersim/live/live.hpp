@@ -34,7 +34,7 @@ struct LiveParams {
   double fade_time_s = 1.0;               // a fade from 0 to full cue gain takes this long
   double estop_enable_delay_s = 0.5;      // the enable drops this long after an e-stop, ≤ 1 s
   int overrun_consecutive = 5;            // this many consecutive late steps latch `overrun` (one is counted only)
-  double stall_limit_s = 0.02;            // a wake-up later than this (the loop stalled) latches `overrun` at once
+  double stall_limit_s = 0.05;            // a wake-up later than this (the loop stalled) latches `overrun` at once
   CueLimits limits;
 };
 
