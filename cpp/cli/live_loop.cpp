@@ -212,8 +212,7 @@ struct Jitter {
 bool take(const Datagram& g, const LiveParams& p, LiveData& d, LiveCommands& cmd) {
   const Message m = g.truncated ? Message{} : parse_message(g.data.data(), g.size, p.limits);
   if (m.kind == MessageKind::kCommand) {
-    ++d.stream.offered;
-    ++d.stream.valid;
+    ++d.counters.commands;
     switch (m.command) {
       case CommandKind::kEngage: cmd.engage = true, cmd.park = false; break;
       case CommandKind::kPark: cmd.park = true, cmd.engage = false; break;
@@ -233,7 +232,6 @@ struct Loop {
   SimulatedIo& io;
   LiveData& d;
   SpscRing<LogRow>& log;
-  MechanismData pose;
   std::int64_t k = 0;
   bool stopping = false, hold_exit = false;
   std::int64_t stop_at = -1;
@@ -268,10 +266,6 @@ struct Loop {
     r.p_meas = in.pressure_pa;
     r.supply_power_w = io.data().supply_power_w;
     r.supply_meas_pa = in.supply_pressure_pa;
-    if (forward(live.supervisor().controller().model().mechanism(), pose, r.s_true) == Status::kOk)
-      r.roll_rad = pose.roll_rad, r.pitch_rad = pose.pitch_rad;
-    else
-      r.roll_rad = r.pitch_rad = std::nan("");
     r.state = static_cast<std::uint8_t>(d.servo.report.state);
     r.faults = d.servo.report.faults;
     r.cue_age_s = std::isfinite(d.cue_age_s) ? d.cue_age_s : -1.0;
@@ -424,8 +418,9 @@ void print_summary(const LiveArgs& args, const Setup& u, const Loop& loop, const
   for (int b = 0; b < kFaultBits; ++b)
     if (rep.faults >> b & 1u) faults += (faults.empty() ? "" : ",") + std::string("\"") + fault_name(b) + "\"";
   std::printf("  faults latched       [%s]\n", faults.c_str());
-  std::printf("  datagrams            %llu read, %llu valid, kernel drops %u, ring drops %llu\n",
+  std::printf("  datagrams            %llu read: %llu valid cues, %llu commands; kernel drops %u, ring drops %llu\n",
               static_cast<unsigned long long>(c.drained), static_cast<unsigned long long>(cs.valid),
+              static_cast<unsigned long long>(d.counters.commands),
               c.kernel_drops.load(), static_cast<unsigned long long>(cue_ring.dropped()));
   std::printf("  log                  %llu rows in %d file(s), %llu dropped%s\n",
               static_cast<unsigned long long>(file.rows()), file.files(),
@@ -443,7 +438,7 @@ void print_summary(const LiveArgs& args, const Setup& u, const Loop& loop, const
       "{\"summary\": {\"samples\": %lld, \"state\": \"%s\", \"faults\": [%s], \"datagrams\": %llu, \"valid\": %llu, "
       "\"dropped\": {%s}, \"sequence_resets\": %llu, \"kernel_drops\": %u, \"ring_drops\": %llu, \"log_rows\": %llu, "
       "\"log_drops\": %llu, \"log_files\": %d, \"governed_samples\": [%lld, %lld], \"late_steps\": %llu, "
-      "\"missed_periods\": %llu, \"engage_refused\": %llu, \"extrapolated\": %llu, \"held\": %llu, \"jitter_us\": [%.0f, %.0f, %.0f, %.0f], "
+      "\"missed_periods\": %llu, \"commands\": %llu, \"engage_refused\": %llu, \"extrapolated\": %llu, \"held\": %llu, \"jitter_us\": [%.0f, %.0f, %.0f, %.0f], "
       "\"wall_s\": %.3f, \"t0_monotonic_s\": %.6f}}\n",
       static_cast<long long>(loop.k), to_string(rep.state), faults.c_str(), static_cast<unsigned long long>(c.drained),
       static_cast<unsigned long long>(cs.valid), drops.c_str(), static_cast<unsigned long long>(cs.sequence_resets),
@@ -451,7 +446,7 @@ void print_summary(const LiveArgs& args, const Setup& u, const Loop& loop, const
       static_cast<unsigned long long>(file.rows()), static_cast<unsigned long long>(log_ring.dropped()), file.files(),
       static_cast<long long>(d.planner.counters.limited[0]), static_cast<long long>(d.planner.counters.limited[1]),
       static_cast<unsigned long long>(d.counters.late_steps), static_cast<unsigned long long>(d.counters.missed_periods),
-      static_cast<unsigned long long>(d.counters.engage_refused),
+      static_cast<unsigned long long>(d.counters.commands), static_cast<unsigned long long>(d.counters.engage_refused),
       static_cast<unsigned long long>(cs.extrapolated), static_cast<unsigned long long>(cs.held), j.percentile_us(0.5),
       j.percentile_us(0.99), j.percentile_us(0.999), 1e6 * j.max_s, monotonic_s() - c.t0, c.t0);
   std::fflush(stdout);
@@ -470,17 +465,25 @@ int run_live(const LiveArgs& args, const FileConfig& cfg, const std::string& con
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
   std::atomic<bool> loop_done{false};
-  std::thread writer([&] {  // the log writer: not real-time
+  std::thread writer([&] {  // the log writer: not real-time; the attitude of each row is computed here
+    const Mechanism& mech = u->sim.controller().model().mechanism();
+    MechanismData pose;
     LogRow r;
     while (true) {
       bool any = false;
-      while (log_ring.pop(r)) any = true, file.write(r);
+      while (log_ring.pop(r)) {
+        any = true;
+        const bool ok = forward(mech, pose, r.s_true) == Status::kOk;
+        r.roll_rad = ok ? pose.roll_rad : std::nan("");
+        r.pitch_rad = ok ? pose.pitch_rad : std::nan("");
+        file.write(r);
+      }
       if (any) continue;
       if (loop_done.load()) break;
       std::this_thread::sleep_for(std::chrono::milliseconds(2));
     }
   });
-  Loop loop{u->sim, u->live, u->io, *u->data, log_ring, {}, 0, false, false, -1, args.sim_estop_at_s, args.sim_door_open_at_s};
+  Loop loop{u->sim, u->live, u->io, *u->data, log_ring, 0, false, false, -1, args.sim_estop_at_s, args.sim_door_open_at_s};
   Counts c;
   timespec next{};
   clock_gettime(CLOCK_MONOTONIC, &next);  // the loop's time zero: sample k is due at t0 + k·dt

@@ -52,6 +52,10 @@ TEST(CueParser, RefusesBadInputByReason) {
   EXPECT_EQ(reason("1,0.5,1.2,0"), Drop::kOutOfRange);           // a pose past 1 rad
   EXPECT_EQ(reason("1,-0.5,0,0"), Drop::kOutOfRange);            // negative time
   EXPECT_EQ(reason("INTENSITY 1.5"), Drop::kOutOfRange);
+  EXPECT_EQ(reason("1,0.5,1e400,0"), Drop::kOutOfRange);  // beyond a double: a number, too large
+  EXPECT_EQ(reason("INTENSITY 1e400"), Drop::kOutOfRange);
+  const std::string tight = "9,1,0,0";  // one-character fields up to the buffer's end, no newline
+  EXPECT_EQ(parse_message(tight.data(), tight.size(), CueLimits{}).kind, MessageKind::kPose);
   EXPECT_EQ(reason(std::string(600, '1')), Drop::kMalformed);    // longer than any valid line
 }
 

@@ -34,16 +34,16 @@ bool same(const char* p, std::size_t n, const char* word) noexcept {
   return std::strlen(word) == n && std::memcmp(p, word, n) == 0;
 }
 
+enum class Number { kBad, kOk, kTooLarge };
+
 // A decimal number filling [p, end) exactly; no hex, no leading '+', no spaces. "inf"/"nan" parse (to be refused
-// as non-finite, not as malformed).
-bool number(const char* p, const char* end, double& out) noexcept {
-  if (p == end) return false;
+// as non-finite, not as malformed); a number beyond a double (1e400) is kTooLarge (refused as out of range).
+Number number(const char* p, const char* end, double& out) noexcept {
+  if (p == end) return Number::kBad;
   const auto r = std::from_chars(p, end, out, std::chars_format::general);
-  if (r.ec == std::errc::result_out_of_range && r.ptr == end) {  // 1e400: a number, too large for a double
-    out = std::numeric_limits<double>::infinity();                  // (refused as out of range below)
-    return true;
-  }
-  return r.ec == std::errc() && r.ptr == end;
+  if (r.ptr != end) return Number::kBad;
+  if (r.ec == std::errc::result_out_of_range) return Number::kTooLarge;
+  return r.ec == std::errc() ? Number::kOk : Number::kBad;
 }
 
 }  // namespace
@@ -73,9 +73,10 @@ Message parse_message(const char* data, std::size_t size, const CueLimits& lim) 
     if (same(data, n, "RESUME")) return m.command = CommandKind::kResume, m;
   } else if (same(data, word, "INTENSITY")) {
     double x = 0;
-    if (!number(sp + 1, data + n, x)) return invalid(Drop::kMalformed);
-    if (!std::isfinite(x)) return invalid(Drop::kNonFinite);
-    if (x < 0 || x > 1) return invalid(Drop::kOutOfRange);
+    const Number got = number(sp + 1, data + n, x);
+    if (got == Number::kBad) return invalid(Drop::kMalformed);
+    if (got == Number::kOk && !std::isfinite(x)) return invalid(Drop::kNonFinite);
+    if (got == Number::kTooLarge || x < 0 || x > 1) return invalid(Drop::kOutOfRange);
     m.command = CommandKind::kIntensity;
     m.intensity = x;
     return m;
@@ -102,10 +103,10 @@ Message parse_message(const char* data, std::size_t size, const CueLimits& lim) 
   double v[kMaxFields] = {};
   bool finite = true, huge = false;
   for (std::size_t i = 1; i < count; ++i) {
-    if (!number(fields[i], ends[i], v[i])) return invalid(Drop::kMalformed);
-    const bool spelled_inf = std::isinf(v[i]) && (fields[i][0] == 'i' || fields[i][1] == 'i');  // "inf", "-inf"
-    finite = finite && (std::isfinite(v[i]) || !spelled_inf) && !std::isnan(v[i]);
-    huge = huge || std::isinf(v[i]);
+    const Number got = number(fields[i], ends[i], v[i]);
+    if (got == Number::kBad) return invalid(Drop::kMalformed);
+    huge = huge || got == Number::kTooLarge;
+    finite = finite && (got == Number::kTooLarge || std::isfinite(v[i]));
   }
   if (!finite) return invalid(Drop::kNonFinite);
   if (huge || v[1] < 0 || v[1] > kMaxTime_s) return invalid(Drop::kOutOfRange);

@@ -120,10 +120,6 @@ Status live_step(const LiveController& live, LiveData& d, double t_s, const IoIn
   // released e-stop and an ENGAGE can start again; a park it cannot finish is not left running.
   d.disabled = estop_done;
   ++d.counters.samples;
-  d.counters.commands += (cmd.engage || cmd.park || cmd.reset || cmd.hold || cmd.pause || cmd.resume ||
-                          cmd.intensity >= 0)
-                             ? 1
-                             : 0;
   return st;
 }
 

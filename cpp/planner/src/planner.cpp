@@ -155,7 +155,8 @@ Status requested(const Planner& pl, PlannerData& d) noexcept {
   return clamp_and_invert(pl, d, r * p.roll_scale, q * p.pitch_scale);
 }
 
-// ṡ, s̈ by backward differences and the pass-through governor (govern_sequence's first-sample rule).
+// ṡ, s̈ by backward differences and the pass-through governor (start_track's first-sample rule, as
+// govern_sequence).
 void governed(const Planner& pl, PlannerData& d) noexcept {
   const double dt = pl.dt_s();
   const Vector2 v_d = d.k > 0 ? Vector2((d.s_requested - d.s_d_prev) / dt) : Vector2::Zero();
@@ -165,15 +166,8 @@ void governed(const Planner& pl, PlannerData& d) noexcept {
     const std::size_t a = static_cast<std::size_t>(i);
     const GovernorLimits& lim = pl.limits()[a];
     TrackState& st = d.track[a];
-    int acted;
-    if (d.k == 0) {
-      const int broken = limits_broken(d.s_requested(i), v_d(i), a_d(i), lim);
-      st = broken == 0 ? TrackState{d.s_requested(i), v_d(i), a_d(i), true}
-                       : TrackState{std::clamp(d.s_requested(i), lim.s_min_m, lim.s_max_m), 0.0, 0.0, false};
-      acted = broken == 0 ? 0 : kGoverning | broken;
-    } else {
-      acted = track_reference(st, d.s_requested(i), v_d(i), a_d(i), lim, dt);
-    }
+    const int acted = d.k == 0 ? start_track(st, d.s_requested(i), v_d(i), a_d(i), lim)
+                               : track_reference(st, d.s_requested(i), v_d(i), a_d(i), lim, dt);
     d.acted[a] = acted;
     d.s(i) = st.s, d.s_dot(i) = st.v, d.s_ddot(i) = st.a;
     if (acted & kGovernedPosition) ++c.position[a];

@@ -129,20 +129,25 @@ inline int track_reference(TrackState& st, double s_d, double v_d, double a_d, c
   return acted;
 }
 
+/// The first-sample rule of a governed sequence: it starts on its first sample, passed through, when that sample
+/// is inside the limits; otherwise at rest on it (clamped into the stroke), governing. Returns the sample's mask.
+inline int start_track(TrackState& st, double s_d, double v_d, double a_d, const GovernorLimits& lim) noexcept {
+  const int broken = limits_broken(s_d, v_d, a_d, lim);  // track_reference's own test
+  st = broken == 0 ? TrackState{s_d, v_d, a_d, true}
+                   : TrackState{std::clamp(s_d, lim.s_min_m, lim.s_max_m), 0.0, 0.0, false};
+  return broken == 0 ? 0 : kGoverning | broken;
+}
+
 /// The pass-through governor over a whole sequence of one axis: n samples of the input s_d, v_d, a_d (strided by
 /// `stride` doubles, so an (n, 2) row-major array's column is one call) into s, v, a and the GovernorActed masks.
-/// The first-sample rule: the sequence starts on its first sample, passed through, when that sample is inside the
-/// limits; otherwise at rest on it (clamped into the stroke), governing. Real-time safe; the caller owns the
-/// buffers.
+/// The first sample follows start_track's rule. Real-time safe; the caller owns the buffers.
 inline void govern_sequence(int n, const double* s_d, const double* v_d, const double* a_d, int stride,
                             const GovernorLimits& lim, double dt, double* s, double* v, double* a,
                             std::int32_t* acted) noexcept {
   if (n <= 0) return;
-  const int broken = limits_broken(s_d[0], v_d[0], a_d[0], lim);  // track_reference's own test
-  TrackState st = broken == 0 ? TrackState{s_d[0], v_d[0], a_d[0], true}
-                              : TrackState{std::clamp(s_d[0], lim.s_min_m, lim.s_max_m), 0.0, 0.0, false};
+  TrackState st;
+  acted[0] = start_track(st, s_d[0], v_d[0], a_d[0], lim);
   s[0] = st.s, v[0] = st.v, a[0] = st.a;
-  acted[0] = broken == 0 ? 0 : kGoverning | broken;
   for (int k = 1; k < n; ++k) {
     const std::ptrdiff_t j = static_cast<std::ptrdiff_t>(stride) * k;
     acted[j] = track_reference(st, s_d[j], v_d[j], a_d[j], lim, dt);

@@ -66,7 +66,7 @@ struct LiveCounters {
   std::uint64_t missed_periods = 0;     // whole periods the loop woke up late by
   double worst_wake_late_s = 0.0;
   std::uint64_t plan_failures = 0;      // planner steps that failed (the last good reference held)
-  std::uint64_t commands = 0;
+  std::uint64_t commands = 0;           // command datagrams taken (the caller counts them as it parses)
 };
 
 struct LiveData {
