@@ -75,17 +75,9 @@ def ride():
     return loadersim.ride.synthetic(20.0)
 
 
-def _cues(ride):
-    """The lead-in at rest, then the ride, as cue datagrams at RATE_HZ."""
-    lines = cue_lines(ride, RATE_HZ)
-    n_lead = int(LEAD_IN_S * RATE_HZ)
-    rest = [f"{k + 1},{k / RATE_HZ:.6f},0,0,0,0,0,9.81".encode() for k in range(n_lead)]
-    shifted = []
-    for k, line in enumerate(lines):
-        f = line.decode().split(",")
-        f[0], f[1] = str(n_lead + k + 1), f"{(n_lead + k) / RATE_HZ:.6f}"
-        shifted.append(",".join(f).encode())
-    return rest + shifted
+def _cues(ride, stop_at_s=None):
+    """LEAD_IN_S at rest, then the ride (up to stop_at_s of it), as cue datagrams at RATE_HZ."""
+    return cue_lines(ride, RATE_HZ, stop_at_s, lead_in_s=LEAD_IN_S)
 
 
 @pytest.fixture(scope="module")
@@ -132,25 +124,52 @@ def test_lockstep_equals_the_same_planner_and_simulator_offline(lockstep):
     assert np.max(np.abs(res.s[:stop] - s_live)) <= 1e-9
 
 
-def test_lockstep_follows_the_offline_plan_of_the_cues(lockstep, ride):
-    # against plan() of the ride the live controller was sent: the cues themselves (lead-in included) as a Ride,
-    # interpolated linearly to the loop rate as the cue stream does; plan()'s own cubic resampling of a 2 kHz ride
-    # is then the identity, and its lead-in is the cues' own
+def test_lockstep_follows_the_offline_plan_of_the_ride(lockstep, ride):
+    # against plan() of the ride itself, with plan()'s lead-in as long as the sender's: plan() resamples the 1 kHz
+    # ride (cubic) to 2 kHz, the stream interpolates the 100 Hz cues linearly, and both start the ride with a step
+    # from rest (the sender marks it: loadersim.live.cue_lines)
     from loadersim.planner import plan
-    from loadersim.ride import Ride
 
-    rows = np.array([[float(x) for x in line.decode().split(",")] for line in _cues(ride)])
-    sent = Ride(rows[:, 1], rows[:, 2:5], rows[:, 5:8], ride.imu_point_m, source="the cues sent")
     cfg = loadersim.Config.default()
-    cfg.plan.lead_in_s = 0.0
-    p = plan(sent.resample(2000.0, method="linear"), cfg=cfg)
+    cfg.plan.lead_in_s = LEAD_IN_S
+    p = plan(ride, cfg=cfg)
     log = lockstep["log"]
     n = min(p.t.size, log["t_s"].size)
-    m = (log["t_s"][:n] >= 1.0) & (log["t_s"][:n] <= p.t[n - 1] - 0.5)  # engaged, before the stream's end
+    np.testing.assert_allclose(p.t[:n] + LEAD_IN_S, log["t_s"][:n], atol=1e-9)  # the same time base
+    m = (log["t_s"][:n] >= 1.0) & (p.t[:n] <= p.t[-1] - 0.5)  # engaged, before the stream's end
     ref_live = np.column_stack([log["s1_ref_m"], log["s4_ref_m"]])[:n][m]
     rms = np.sqrt(np.mean((ref_live - p.reference.s[:n][m]) ** 2, axis=0))
     assert np.all(rms <= 0.05e-3), rms
-    print(f"lockstep against plan() of the cues: RMS {1e3 * rms} mm")
+    print(f"lockstep against plan() of the ride: RMS {1e3 * rms} mm")
+
+
+def test_the_senders_lead_in_starts_the_ride_as_plan_does(ride):
+    # offline, no socket: the cue lines as a Ride, interpolated linearly to the loop rate as the stream does,
+    # planned with no lead-in of its own (the lines carry it), against plan() of the ride with LEAD_IN_S
+    from loadersim.planner import plan
+    from loadersim.ride import Ride
+
+    lines = _cues(ride)
+    rows = np.array([[float(x) for x in line.decode().split(",")] for line in lines])
+    n_rest = int(LEAD_IN_S * RATE_HZ)
+    assert np.array_equal(rows[:, 0], np.arange(rows.shape[0]))  # seq from 0
+    assert rows[n_rest, 1] == pytest.approx(LEAD_IN_S - 1e-5, abs=1e-9) and np.all(rows[: n_rest + 1, 2:5] == 0)
+    np.testing.assert_allclose(rows[n_rest + 1 :, 1], LEAD_IN_S + np.arange(rows.shape[0] - n_rest - 1) / RATE_HZ)
+    cfg = loadersim.Config.default()
+    cfg.plan.lead_in_s = LEAD_IN_S
+    ref = plan(ride, cfg=cfg).reference.s
+    cfg.plan.lead_in_s = 0.0
+
+    def rms_against_plan(r):
+        sent = Ride(r[:, 1], r[:, 2:5], r[:, 5:8], ride.imu_point_m, source="the cues sent")
+        s = plan(sent.resample(2000.0, method="linear"), cfg=cfg).reference.s
+        n = min(s.shape[0], ref.shape[0]) - 1000  # up to 0.5 s before the end
+        return np.sqrt(np.mean((s[:n] - ref[:n]) ** 2, axis=0))
+
+    marked, ramped = rms_against_plan(rows), rms_against_plan(np.delete(rows, n_rest, axis=0))
+    assert np.all(marked <= 0.005e-3), marked  # the same start: what is left is interpolation
+    assert np.all(ramped >= 0.02e-3), ramped  # the 10 ms ramp into the ride shifts the attitude for seconds
+    print(f"against plan() of the ride: {1e3 * marked} mm RMS with the step marked, {1e3 * ramped} mm without")
 
 
 def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride, lockstep, tmp_path, shared_machine):
@@ -185,7 +204,7 @@ def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride,
 def test_a_lost_stream_parks_within_the_timeout_and_latches_cue_lost(exe, root, ride, tmp_path, stall_tolerant):
     out = tmp_path / "live.csv"
     proc, to = _start(exe, root, out, "--engage", "--duration", "16", config=stall_tolerant)
-    lines = _cues(ride)[: int((LEAD_IN_S + 8.0) * RATE_HZ)]  # the stream stops at t = 10 s
+    lines = _cues(ride, stop_at_s=8.0)  # the stream stops at t = 10 s
     send(lines, to, RATE_HZ, realtime=True)
     t_last = time.monotonic()
     code, s, _, err = _finish(proc)

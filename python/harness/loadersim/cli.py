@@ -508,6 +508,12 @@ def build_parser() -> argparse.ArgumentParser:
     sd.add_argument("--duration", type=float, default=60.0, help="seconds of synthetic ride (default 60)")
     sd.add_argument("--rate-hz", type=float, default=100.0, help="cue rate (default 100)")
     sd.add_argument("--stop-at", type=float, help="stop sending at this ride time, s")
+    sd.add_argument(
+        "--lead-in-s",
+        type=float,
+        default=0.0,
+        help="seconds at rest before the ride, which then starts with a step as plan() starts it (default 0)",
+    )
     sd.add_argument("--lockstep", action="store_true", help="as fast as the receiver takes them (for --lockstep)")
     sd.set_defaults(func=cmd_send)
     return parser
@@ -525,7 +531,7 @@ def cmd_send(args: argparse.Namespace) -> int:
         ride = rides.read_csv(args.ride, imu_point_m=_parse_point(args.imu_point))
     else:
         ride = rides.synthetic(args.duration, preset=args.preset)
-    lines = cue_lines(ride, args.rate_hz, args.stop_at)
+    lines = cue_lines(ride, args.rate_hz, args.stop_at, lead_in_s=args.lead_in_s)
     n = send(lines, to, args.rate_hz, realtime=not args.lockstep)
     print(f"loadersim send: {n} cues at {args.rate_hz:g} Hz to {args.to} ({ride.source})")
     return EXIT_OK
