@@ -175,5 +175,6 @@ void bind_controller(py::module_& mod);
 void bind_sim(py::module_& mod);
 void bind_config(py::module_& mod);
 void bind_planner(py::module_& mod);
+void bind_live(py::module_& mod);
 
 }  // namespace loadersim::bindings

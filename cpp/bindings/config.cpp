@@ -149,6 +149,7 @@ void bind_config(py::module_& mod) {
       .def_readwrite("estop_enable_delay_s", &LiveParams::estop_enable_delay_s)
       .def_readwrite("overrun_consecutive", &LiveParams::overrun_consecutive)
       .def_readwrite("stall_limit_s", &LiveParams::stall_limit_s)
+      .def_readwrite("telemetry_rate_hz", &LiveParams::telemetry_rate_hz)
       .def_property(
           "cue_omega_max_radps", [](const LiveParams& p) { return p.limits.omega_max_radps; },
           [](LiveParams& p, double v) { p.limits.omega_max_radps = v; })

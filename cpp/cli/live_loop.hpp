@@ -12,6 +12,7 @@ namespace loadersim::cli {
 struct LiveArgs {
   std::string listen = "127.0.0.1:5600";  // HOST:PORT of the cue socket
   std::string out;                        // the CSV log (rotated: out, out.1, out.2, …)
+  std::string telemetry;                  // HOST:PORT for the JSON telemetry datagrams; empty: none
   bool engage = false;                    // engage at once (interlocks permitting), not on an ENGAGE command
   bool lockstep = false;                  // advance on the cues' timestamps instead of the wall clock
   double duration_s = 0.0;                // > 0: stop (park, flush, exit) after this much loop time

@@ -73,7 +73,7 @@ void print_config(const cli::FileConfig& c) { std::cout << config::to_json(confi
 int usage(std::ostream& os, int code) {
   os << "usage: loadersim-controller --config FILE [--gains FILE] --reference CSV --out CSV\n"
         "       loadersim-controller --live --config FILE [--gains FILE] --out CSV [--listen HOST:PORT] [--engage]\n"
-        "                            [--lockstep] [--duration S] [--rotate-mb MB] [--no-realtime]\n"
+        "                            [--lockstep] [--duration S] [--rotate-mb MB] [--no-realtime] [--telemetry HOST:PORT]\n"
         "  --config FILE     loadersim TOML configuration (configs/default.toml shows every key)\n"
         "  --gains FILE      gain file ([controller] section only, e.g. from the tuning harness) over the config\n"
         "  --reference CSV   header t,s1,s4 (s, m) or t,roll,pitch (s, rad); time strictly increasing\n"
@@ -85,6 +85,7 @@ int usage(std::ostream& os, int code) {
         "  --lockstep        advance on the cues' timestamps, not the wall clock (a deterministic replay)\n"
         "  --duration S      stop after S s of loop time (park, flush the log, exit)\n"
         "  --rotate-mb MB    start a new log file after MB megabytes (default 256)\n"
+        "  --telemetry H:P   send JSON telemetry there ([live] telemetry_rate_hz; PlotJuggler's UDP server reads it)\n"
         "  --sim-estop-at S, --sim-door-open-at S   software in the loop: open the e-stop or the door at S s\n"
         "  --version         print the version\n"
         "exit codes: 0 ok, 1 the run ended in a fault, 2 bad input, 3 I/O error or log loss\n";
@@ -444,6 +445,7 @@ std::optional<int> parse_args(int argc, char** argv, Args& args) {
     if (a == "--lockstep") { args.live_args.lockstep = true; continue; }
     if (a == "--no-realtime") { args.live_args.realtime = false; continue; }
     if (a == "--listen" && value(args.live_args.listen)) continue;
+    if (a == "--telemetry" && value(args.live_args.telemetry)) continue;
     if (a == "--duration" && number(args.live_args.duration_s)) continue;
     if (a == "--sim-estop-at" && number(args.live_args.sim_estop_at_s)) continue;
     if (a == "--sim-door-open-at" && number(args.live_args.sim_door_open_at_s)) continue;

@@ -3,12 +3,15 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <cstring>
 #include <string>
 
 #include "alloc_guard.hpp"
 #include "loadersim/live/live.hpp"
+#include "loadersim/live/histogram.hpp"
 #include "loadersim/live/ring.hpp"
+#include "loadersim/live/telemetry.hpp"
 #include "../../cpp/live/examples/skeleton_driver.hpp"
 
 namespace loadersim {
@@ -41,10 +44,13 @@ TEST(CueParser, RefusesBadInputByReason) {
   };
   for (const char* bad : {"", "1,2,3", "1,0.5,0.1,0.2,0.3,0.4,0.5", "x,0.5,0.1,0.2", "1,0.5,0.1,0.2,", "1,0.5,0x1p-3,0.2",
                           "1,0.5, 0.1,0.2", "-1,0.5,0.1,0.2", "1,0.5,0.1,0.2,0,0,0,0,0", "ENGAGE NOW", "engage",
-                          "INTENSITY", "INTENSITY 0.5x", "1,0.5,0.1,0.2\n\n", "1,0.5,1e5000x,0.2"})
+                          "INTENSITY", "INTENSITY 0.5x", "1,0.5,1e5000x,0.2"})
     EXPECT_EQ(reason(bad), Drop::kMalformed) << bad;
-  const std::string nul("1,0.5,0.1\0,0.2", 14);
+  const std::string nul("1,0.5,0.1\0,0.2", 14);  // a byte that is not printable ASCII
   EXPECT_EQ(reason(nul), Drop::kMalformed);
+  EXPECT_EQ(reason("1,0.5,0.1,0.2\n\n"), Drop::kMalformed);  // one newline ends a line; a second is a control byte
+  EXPECT_EQ(reason("1,0.5,\t0.1,0.2"), Drop::kMalformed);
+  EXPECT_EQ(reason("1,0.5,0.1,0.2\xc2\xb0"), Drop::kMalformed);  // UTF-8
   EXPECT_EQ(reason("1,0.5,nan,0.2"), Drop::kNonFinite);
   EXPECT_EQ(reason("1,0.5,inf,0.2,0,0,0,0"), Drop::kNonFinite);
   EXPECT_EQ(reason("1,0.5,11,0,0,0,0,0"), Drop::kOutOfRange);    // |ω| > 10 rad/s
@@ -57,6 +63,153 @@ TEST(CueParser, RefusesBadInputByReason) {
   const std::string tight = "9,1,0,0";  // one-character fields up to the buffer's end, no newline
   EXPECT_EQ(parse_message(tight.data(), tight.size(), CueLimits{}).kind, MessageKind::kPose);
   EXPECT_EQ(reason(std::string(600, '1')), Drop::kMalformed);    // longer than any valid line
+}
+
+std::string packet(std::uint32_t seq, double t, const std::array<double, 6>& v, bool pose = false) {
+  std::string b(BinaryPacket::kSize, '\0');
+  write_binary_packet(reinterpret_cast<unsigned char*>(b.data()), seq, t, v, pose);
+  return b;
+}
+
+TEST(BinaryPacket, Crc32IsZlibs) {
+  // the check value of CRC-32/ISO-HDLC (zlib.crc32(b"123456789")), and of no bytes
+  const std::string nine = "123456789";
+  EXPECT_EQ(crc32(reinterpret_cast<const unsigned char*>(nine.data()), nine.size()), 0xCBF43926u);
+  EXPECT_EQ(crc32(nullptr, 0), 0u);
+}
+
+TEST(BinaryPacket, ReadsCuesAndPosesLittleEndian) {
+  const std::string b = packet(0x01020304u, 12.5, {0.1, -0.2, 0.03, 0.5, -0.4, 9.81});
+  ASSERT_EQ(b.size(), 72u);
+  // the layout, byte by byte: the magic is "1MSL", the version 1, the flags 0, the seq little-endian
+  EXPECT_EQ(b.substr(0, 4), "1MSL");
+  EXPECT_EQ(b[4], 1);
+  EXPECT_EQ(b[5], 0);
+  EXPECT_EQ(b[6], 0);
+  EXPECT_EQ(b[8], 4);
+  EXPECT_EQ(b[11], 1);
+  double t = 0;
+  std::memcpy(&t, b.data() + 12, 8);  // this host is little-endian (x86-64, aarch64)
+  EXPECT_EQ(t, 12.5);
+  const Message c = parse(b);
+  ASSERT_EQ(c.kind, MessageKind::kCue);
+  EXPECT_EQ(c.seq, 0x01020304u);
+  EXPECT_EQ(c.t_s, 12.5);
+  EXPECT_EQ(c.value[1], -0.2);
+  EXPECT_EQ(c.value[5], 9.81);
+  const Message p = parse(packet(7, 1.0, {0.02, -0.01, 0, 0, 0, 0}, true));
+  ASSERT_EQ(p.kind, MessageKind::kPose);
+  EXPECT_EQ(p.value[0], 0.02);
+  EXPECT_EQ(p.value[1], -0.01);
+}
+
+TEST(BinaryPacket, RefusesBadPacketsByReason) {
+  auto reason = [](const std::string& s) {
+    const Message m = parse(s);
+    EXPECT_EQ(m.kind, MessageKind::kInvalid);
+    return m.reason;
+  };
+  const std::string good = packet(5, 1.0, {0.1, 0.2, 0, 0, 0, 9.81});
+  std::string magic = good;
+  magic[3] = 'K';
+  EXPECT_EQ(reason(magic), Drop::kBadMagic);
+  std::string version = good;
+  version[4] = 2;
+  EXPECT_EQ(reason(version), Drop::kBadVersion);
+  EXPECT_EQ(reason(good.substr(0, 71)), Drop::kBadLength);
+  EXPECT_EQ(reason(good + '\0'), Drop::kBadLength);
+  EXPECT_EQ(reason(good.substr(0, 5)), Drop::kBadLength);  // the magic, and too short to hold the version
+  EXPECT_EQ(reason(std::string("\x01\x02", 2)), Drop::kMalformed);  // no magic, not the packet's size: not a packet
+  std::string noise(72, '\x07');  // the packet's size, not text, no magic: a packet whose magic broke
+  EXPECT_EQ(reason(noise), Drop::kBadMagic);
+  EXPECT_EQ(reason(noise.substr(0, 40)), Drop::kMalformed);
+  for (std::size_t at : {8u, 12u, 30u, 60u, 68u}) {  // one bit anywhere in the seq, time, values or CRC
+    std::string flipped = good;
+    flipped[at] = static_cast<char>(flipped[at] ^ 0x10);
+    EXPECT_EQ(reason(flipped), Drop::kBadCrc) << at;
+  }
+  std::string flags(BinaryPacket::kSize, '\0');  // flags 2 with a correct CRC
+  write_binary_packet(reinterpret_cast<unsigned char*>(flags.data()), 5, 1.0, {0, 0, 0, 0, 0, 9.81}, false);
+  flags[6] = 2;
+  const std::uint32_t c = crc32(reinterpret_cast<const unsigned char*>(flags.data()), 68);
+  for (int i = 0; i < 4; ++i) flags[68 + i] = static_cast<char>(c >> (8 * i));
+  EXPECT_EQ(reason(flags), Drop::kMalformed);
+  EXPECT_EQ(reason(packet(5, 1.0, {std::nan(""), 0, 0, 0, 0, 9.81})), Drop::kNonFinite);
+  EXPECT_EQ(reason(packet(5, 1.0, {0.1, 0.2, 0, 0, std::nan(""), 0}, true)), Drop::kNonFinite);  // unused, yet finite
+  EXPECT_EQ(reason(packet(5, 1.0, {11, 0, 0, 0, 0, 9.81})), Drop::kOutOfRange);
+  EXPECT_EQ(reason(packet(5, 1.0, {1.2, 0, 0, 0, 0, 0}, true)), Drop::kOutOfRange);
+  EXPECT_EQ(reason(packet(5, -1.0, {0, 0, 0, 0, 0, 9.81})), Drop::kOutOfRange);
+  EXPECT_EQ(reason(packet(5, 1e300, {0, 0, 0, 0, 0, 9.81})), Drop::kOutOfRange);
+}
+
+TEST(Telemetry, FormatsEveryKeyWithNullForNonFiniteAndFitsOneDatagram) {
+  TelemetrySample t;
+  t.t_s = 12.5;
+  t.state = static_cast<std::uint8_t>(MotionState::kEngaged);
+  t.faults = kFaultCueLost | kFaultEstop;
+  t.s = Vector2(0.61, 0.62);
+  t.roll_rad = std::nan("");
+  t.pitch_rad = std::numeric_limits<double>::infinity();
+  t.totals.dropped[static_cast<std::size_t>(Drop::kBadCrc)] = 3;
+  std::array<char, kTelemetryMaxBytes> buf{};
+  std::size_t n = 0;
+  {
+    test::AllocationCounter guard;
+    n = format_telemetry(t, buf.data(), buf.size());
+    EXPECT_EQ(guard.count(), 0u);
+  }
+  ASSERT_GT(n, 0u);
+  const std::string j(buf.data(), n);
+  EXPECT_EQ(j.front(), '{');
+  EXPECT_EQ(j.back(), '}');
+  EXPECT_NE(j.find("\"t_s\":12.5"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"state\":\"ENGAGED\""), std::string::npos) << j;
+  EXPECT_NE(j.find("\"faults\":[\"cue_lost\",\"estop\"]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"dropped_bad_crc\":3"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"s\":[0.61,0.62]"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"roll_rad\":null"), std::string::npos) << j;
+  EXPECT_NE(j.find("\"pitch_rad\":null"), std::string::npos) << j;
+  EXPECT_EQ(j.find("nan"), std::string::npos) << j;
+  EXPECT_EQ(j.find("inf"), std::string::npos) << j;
+  // the largest it can get: every fault, every counter at its maximum, every number at 9 digits
+  TelemetrySample big;
+  big.faults = (1u << kFaultBits) - 1;
+  big.t_s = -1.23456789e-300;
+  auto max = std::numeric_limits<std::uint64_t>::max();
+  big.totals.datagrams = big.totals.valid = big.totals.sequence_resets = big.totals.commands = max;
+  big.totals.kernel_drops = big.totals.ring_drops = big.totals.late_steps = big.totals.missed_periods = max;
+  big.totals.log_drops = big.totals.telemetry_drops = big.totals.extrapolated = big.totals.held = max;
+  big.totals.engage_refused = max;
+  big.totals.dropped.fill(max);
+  big.totals.governed_samples = {std::numeric_limits<std::int64_t>::min(), std::numeric_limits<std::int64_t>::min()};
+  big.s = big.s_ref = big.valve = Vector2::Constant(-1.23456789e-300);
+  big.pressure_pa.fill(-1.23456789e-300);
+  big.jitter_us.fill(-1.23456789e-300);
+  big.latency_us.fill(-1.23456789e-300);
+  big.supply_pa = big.roll_rad = big.pitch_rad = big.intensity = big.cue_gain = big.cue_age_s = -1.23456789e-300;
+  const std::size_t most = format_telemetry(big, buf.data(), buf.size());
+  EXPECT_GT(most, 0u);  // it fits in kTelemetryMaxBytes: the formatter refuses more whatever the buffer
+  EXPECT_EQ(format_telemetry(big, buf.data(), most), 0u);  // one byte short: refused, not cut
+  // a long run's (counters below 10^10, 58 days at 2 kHz; every fault latched; numbers of physical size to 7 digits)
+  // stays inside
+  // one Ethernet frame: 1500 bytes less the IP and UDP headers
+  big.t_s = 123456.789;
+  big.s = big.s_ref = big.valve = Vector2::Constant(-0.123456789);
+  big.pressure_pa.fill(-12345678.9);
+  big.jitter_us.fill(12345678.9);
+  big.latency_us.fill(12345678.9);
+  big.supply_pa = -12345678.9;
+  big.roll_rad = big.pitch_rad = big.intensity = big.cue_gain = big.cue_age_s = -0.123456789;
+  auto& c = big.totals;
+  const std::uint64_t long_run = 9'999'999'999ull;
+  c.datagrams = c.valid = c.sequence_resets = c.commands = c.kernel_drops = c.ring_drops = long_run;
+  c.late_steps = c.missed_periods = c.log_drops = c.telemetry_drops = c.extrapolated = c.held = long_run;
+  c.engage_refused = long_run;
+  c.dropped.fill(long_run);
+  c.governed_samples = {9'999'999'999ll, 9'999'999'999ll};
+  const std::size_t long_run_bytes = format_telemetry(big, buf.data(), buf.size());
+  EXPECT_GT(long_run_bytes, 0u);
+  EXPECT_LE(long_run_bytes, 1472u);
 }
 
 Message cue(std::uint32_t seq, double t, double wx, double wy) {
@@ -123,6 +276,69 @@ TEST(CueStream, InterpolatesA100HzStreamAtEveryLoopSample) {
   }
   EXPECT_GT(checked, 3900);
   EXPECT_EQ(s.extrapolated + s.held, 0u);
+}
+
+TEST(CueStream, SaysWhichArrivalEachSampleReached) {
+  // cues at 100 Hz arriving 3 ms after their stamp, played 20 ms after arrival: a cue first enters a sample (as the
+  // upper point of the pair) once the play time reaches the cue before it, 20 − 10 ms after its arrival: at that
+  // 2 kHz sample, or (the tie rounded the other way) the next
+  CueStream s(CueStreamParams{0.02, 0.05, CueLimits{}});
+  Vector2 v;
+  bool pose = false;
+  EXPECT_EQ(s.used_arrival_s(), -1.0);
+  double last = -1.0;
+  int entered = 0;
+  for (int k = 0; k < 2000; ++k) {
+    const double t = k * 5e-4;
+    if (k % 20 == 6) {
+      ASSERT_TRUE(s.offer(cue(static_cast<std::uint32_t>(k / 20), (k - 6) * 5e-4, 0, 0), t));
+    }
+    if (!s.sample(t, v, pose)) continue;
+    if (s.used_arrival_s() > last) {
+      last = s.used_arrival_s();
+      if (last > 0.05) {  // past the start: the stream's steady state
+        EXPECT_GE(t - last, 0.02 - 0.01 - 1e-9) << t;
+        EXPECT_LE(t - last, 0.02 - 0.01 + 5e-4 + 1e-9) << t;
+        ++entered;
+      }
+    }
+  }
+  EXPECT_GT(entered, 90);
+  // past the newest cue (extrapolated, then held) the newest is the one used: the last offered, at k = 1986
+  for (int k = 0; k < 400; ++k) s.sample(1.0 + k * 5e-4, v, pose);
+  EXPECT_NEAR(s.used_arrival_s(), 1986 * 5e-4, 1e-12);
+  EXPECT_GT(s.held, 0u);
+}
+
+TEST(Histogram, PercentilesAreUpperBinEdgesBoundedByTheMaximum) {
+  Histogram h(101, 10.0);  // 10 µs bins to 1 ms
+  EXPECT_EQ(h.percentile_us(0.5), 0.0);
+  for (int i = 1; i <= 1000; ++i) h.add(i * 1e-6);  // 1 … 1000 µs, uniform
+  EXPECT_EQ(h.count(), 1000u);
+  EXPECT_NEAR(h.percentile_us(0.5), 510.0, 1e-9);   // 500 µs is in [500, 510): the upper edge, ≥ the true value
+  EXPECT_NEAR(h.percentile_us(0.99), 1000.0, 1e-9);  // 990 µs in the last bin: the maximum, 1000 µs
+  EXPECT_NEAR(h.max_us(), 1000.0, 1e-9);
+  h.add(0.25);  // 250 ms, past the bins: kept exactly as the maximum, which the last bin then reports
+  EXPECT_NEAR(h.percentile_us(1.0), 250000.0, 1e-6);
+  h.add(-1.0);  // negative: counted as 0
+  h.add(std::nan(""));
+  EXPECT_EQ(h.count(), 1003u);
+  EXPECT_NEAR(h.max_us(), 250000.0, 1e-6);
+  Histogram one(11, 1.0);
+  one.add(3.2e-6);
+  EXPECT_NEAR(one.percentile_us(0.5), 3.2, 1e-9);  // the bin's edge (4 µs) is above the only value: its maximum
+}
+
+TEST(CueParser, ParsesWithoutAllocating) {
+  const std::string text = "17,1.25,0.1,-0.2,0.01,0.5,-0.3,9.81\n";
+  const std::string binary = packet(18, 1.26, {0.1, -0.2, 0.01, 0.5, -0.3, 9.81});
+  const std::string garbage(72, '\x07');
+  test::AllocationCounter guard;
+  int kinds = 0;
+  for (const std::string* d : {&text, &binary, &garbage})
+    kinds += static_cast<int>(parse_message(d->data(), d->size(), CueLimits{}).kind);
+  EXPECT_EQ(guard.count(), 0u);
+  EXPECT_EQ(kinds, 2 * static_cast<int>(MessageKind::kCue));
 }
 
 TEST(CueStream, ExtrapolationStaysInsideTheCueLimits) {

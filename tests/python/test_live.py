@@ -181,7 +181,7 @@ def test_a_wall_clock_replay_stays_engaged_and_matches_lockstep(exe, root, ride,
     proc.send_signal(signal.SIGINT)  # park, flush, exit
     code, s, _, err = _finish(proc)
     assert code == 0, err
-    assert sent == s["valid"] + sum(s["dropped"].values()) + s["kernel_drops"] + s["ring_drops"]
+    assert sent == s["valid"] + sum(s["dropped"].values()) + s["kernel_drops"] + s["ring_drops"] + s["unread_at_exit"]
     assert s["log_drops"] == 0 and s["log_rows"] == s["samples"]
     log = _log(out)
     t, state = log["t_s"], log["state"]
@@ -350,3 +350,274 @@ def test_a_refused_cue_does_not_move_lockstep_time(exe, root, tmp_path):
     code, s, _, err = _finish(proc)
     assert code == 0 and s["dropped"]["duplicate"] == 1, err
     assert s["samples"] < 2000 * 5.0  # 3 s of cues and the park, not 20 s
+
+
+# ---- issue 15: the binary packet, impairments, telemetry and the monitor ----------------------------------------
+
+
+def _documented_telemetry_keys(root) -> set[str]:
+    """The keys of docs/live.md's telemetry table: each backticked name in its first column."""
+    import re
+
+    text = (root / "docs" / "live.md").read_text()
+    table = text[text.index("## Telemetry") :].split("\n\n")[2]  # the paragraph after the section's first
+    keys = set()
+    for row in table.splitlines()[2:]:
+        keys |= set(re.findall(r"`([a-z_0-9<>]+)`", row.split("|")[1]))
+    return {k for k in keys if "<" not in k} | {f"dropped_{r}" for r in _core.drop_reasons()}
+
+
+STATES = {"OFF", "ENGAGING", "ENGAGED", "PARKING", "PARKED", "HOLD"}
+
+
+def test_the_binary_packet_is_the_documented_layout_with_zlibs_crc():
+    import struct
+    import zlib
+
+    values = [0.1, -0.2, 0.03, 0.5, -0.4, 9.81]
+    b = _core.binary_packet(7, 12.5, values)
+    # the layout written out independently of the C++ encoder: little-endian, packed, CRC over the bytes before it
+    body = struct.pack("<IHHId6d", 0x4C534D31, 1, 0, 7, 12.5, *values)
+    assert b == body + struct.pack("<I", zlib.crc32(body)) and len(b) == _core.BINARY_PACKET_SIZE == 72
+    assert _core.crc32(b"123456789") == zlib.crc32(b"123456789") == 0xCBF43926
+    m = _core.parse_message(b)
+    assert m == {"kind": "cue", "seq": 7, "t_s": 12.5, "value": values}
+    pose = _core.parse_message(_core.binary_packet(8, 1.0, [0.02, -0.01, 0, 0, 0, 0], pose=True))
+    assert pose == {"kind": "pose", "seq": 8, "t_s": 1.0, "value": [0.02, -0.01]}
+    assert _core.parse_message(b[:-1])["reason"] == "bad_length"
+    assert _core.parse_message(b"\xff" + b[1:])["reason"] == "bad_magic"
+    assert _core.parse_message(b[:4] + b"\x02" + b[5:])["reason"] == "bad_version"
+    assert _core.parse_message(b[:20] + bytes([b[20] ^ 1]) + b[21:])["reason"] == "bad_crc"
+
+
+def test_text_and_binary_cues_carry_the_same_values(ride):
+    from loadersim.live import cue_datagrams
+
+    text = cue_datagrams(ride, RATE_HZ, 2.0, lead_in_s=1.0)
+    binary = cue_datagrams(ride, RATE_HZ, 2.0, lead_in_s=1.0, format="binary")
+    assert len(text) == len(binary)
+    for a, b in zip(text, binary, strict=True):
+        ma, mb = _core.parse_message(a), _core.parse_message(b)
+        assert ma["seq"] == mb["seq"] and ma["t_s"] == mb["t_s"]
+        np.testing.assert_allclose(ma["value"], mb["value"], rtol=1e-8, atol=1e-12)  # text has 9 digits
+
+
+def test_impairments_are_deterministic_and_accounted():
+    from loadersim.live import impair
+
+    data = [f"{k},{k / 100:.6f},0,0".encode() for k in range(5000)]
+    out, what = impair(data, 0.05, 0.02, 0.01, seed=3)
+    again, same = impair(data, 0.05, 0.02, 0.01, seed=3)
+    assert out == again and what == same
+    assert len(out) == what.sent == 5000 - what.lost + what.duplicated
+    assert 150 < what.lost < 350 and 40 < what.reordered < 160 and 20 < what.duplicated < 80  # 5 %, 2 %, 1 %
+    # what a receiver that orders by seq sees: exactly `reordered` late ones and `duplicated` repeats
+    last, late, dup = -1, 0, 0
+    for d in out:
+        seq = int(d.split(b",")[0])
+        if seq == last:
+            dup += 1
+        elif seq < last:
+            late += 1
+        else:
+            last = seq
+    assert (late, dup) == (what.reordered, what.duplicated)
+    with pytest.raises(ValueError, match="--loss"):
+        impair(data, 1.0)
+
+
+class _TelemetryListener:
+    """A UDP socket on a free port, read by a thread into a list, until stop()."""
+
+    def __init__(self):
+        import threading
+
+        self.sock = socket.socket(socket.AF_INET, socket.SOCK_DGRAM)
+        self.sock.setsockopt(socket.SOL_SOCKET, socket.SO_RCVBUF, 4 << 20)
+        self.sock.bind(("127.0.0.1", 0))
+        self.sock.settimeout(0.2)
+        self.address = f"127.0.0.1:{self.sock.getsockname()[1]}"
+        self.datagrams: list[bytes] = []
+        self._stop = False
+        self._thread = threading.Thread(target=self._run, daemon=True)
+        self._thread.start()
+
+    def _run(self):
+        while not self._stop:
+            try:
+                self.datagrams.append(self.sock.recv(65536))
+            except TimeoutError:
+                continue
+
+    def stop(self):
+        time.sleep(0.3)
+        self._stop = True
+        self._thread.join()
+        self.sock.close()
+        return self.datagrams
+
+
+@pytest.fixture(scope="module")
+def binary_replay(exe, root, ride, tmp_path_factory, shared_machine):
+    from loadersim.live import cue_datagrams, impair
+
+    out = tmp_path_factory.mktemp("binary") / "live.csv"
+    tel = _TelemetryListener()
+    proc, to = _start(exe, root, out, "--engage", "--telemetry", tel.address, config=shared_machine)
+    cues = cue_datagrams(ride, RATE_HZ, lead_in_s=LEAD_IN_S, format="binary")
+    datagrams, what = impair(cues, loss=0.05, reorder=0.02, duplicate=0.01, seed=15)
+    sent = send(datagrams, to, RATE_HZ, realtime=True)
+    time.sleep(0.05)
+    proc.send_signal(signal.SIGINT)
+    code, summary, _, err = _finish(proc)
+    telemetry = tel.stop()
+    record = out.with_suffix(".jsonl")
+    record.write_text("".join(d.decode() + "\n" for d in telemetry))
+    return {"code": code, "summary": summary, "log": _log(out), "sent": sent, "what": what, "err": err,
+            "telemetry": telemetry, "record": record}  # fmt: skip
+
+
+def test_a_binary_replay_with_loss_reorder_and_duplicates_is_counted_and_tracks(binary_replay, lockstep):
+    r, s, what = binary_replay, binary_replay["summary"], binary_replay["what"]
+    assert r["code"] == 0 and s["faults"] == [], r["err"]
+    assert r["sent"] == what.sent
+    lost_here = s["kernel_drops"] + s["ring_drops"] + s["unread_at_exit"]
+    assert s["datagrams"] + lost_here == what.sent
+    assert s["sequence_resets"] == 0
+    if lost_here == 0:  # every datagram the sender sent was read: the counters are exact
+        assert s["valid"] == what.given - what.lost - what.reordered
+        assert s["dropped"]["out_of_order"] == what.reordered and s["dropped"]["duplicate"] == what.duplicated
+        assert sum(s["dropped"].values()) == what.reordered + what.duplicated
+    else:  # datagrams lost on this side: each can remove one valid cue or one drop, and no more
+        expected_valid = what.given - what.lost - what.reordered
+        assert expected_valid - lost_here <= s["valid"] <= expected_valid + lost_here
+        assert what.reordered + what.duplicated - lost_here <= sum(s["dropped"].values())
+        assert sum(s["dropped"].values()) <= what.reordered + what.duplicated + lost_here
+        print(f"binary replay: {lost_here} datagrams lost on the receiving side (counted)")
+    log = r["log"]
+    t, state = log["t_s"], log["state"]
+    first = t[int(np.argmax(log["cue_age_s"] >= 0))]
+    assert np.all(state[(t >= 1.0) & (t <= first + LEAD_IN_S + 19.5)] == 2)  # ENGAGED throughout
+    ls = lockstep["log"]
+    delay = loadersim.Config.default().live.playback_delay_s
+    m = (ls["t_s"] >= LEAD_IN_S) & (ls["t_s"] <= LEAD_IN_S + 19.0)
+    for key in ("s1_m", "s4_m"):
+        wall = np.interp(ls["t_s"][m] + first + delay, t, log[key])
+        lock = ls[key][m]
+        rms = np.sqrt(np.mean((wall - lock) ** 2))
+        assert rms <= 0.02 * np.std(lock), key
+        print(f"binary replay with 5/2/1 % loss/reorder/duplicates, {key}: {100 * rms / np.std(lock):.2f} % of std")
+
+
+def test_corrupted_packets_are_counted_per_reason(exe, root, ride, tmp_path):
+    from loadersim.live import cue_datagrams
+
+    out = tmp_path / "corrupt.csv"
+    proc, to = _start(exe, root, out, "--engage", "--lockstep")
+    good = cue_datagrams(ride, RATE_HZ, 3.0, lead_in_s=LEAD_IN_S, format="binary")
+    rng = np.random.default_rng(4)
+    bad = {"bad_crc": 0, "bad_length": 0, "bad_magic": 0, "bad_version": 0}
+    stream = []
+    for k, b in enumerate(good):
+        stream.append(b)
+        kind = ("bad_crc", "bad_length", "bad_magic", "bad_version", None)[k % 5]
+        if kind == "bad_crc":  # one bit flipped anywhere after the header
+            i = int(rng.integers(8, 72))
+            stream.append(b[:i] + bytes([b[i] ^ 1 << int(rng.integers(0, 8))]) + b[i + 1 :])
+        elif kind == "bad_length":  # cut short, or one byte too many
+            stream.append(b[: int(rng.integers(6, 72))] if k % 2 else b + b"\x00")
+        elif kind == "bad_magic":
+            stream.append(bytes([b[0] ^ 0x80]) + b[1:])
+        elif kind == "bad_version":
+            stream.append(b[:4] + b"\x02\x00" + b[6:])
+        if kind:
+            bad[kind] += 1
+    send(stream, to, RATE_HZ, realtime=False)
+    code, s, _, err = _finish(proc)
+    assert code == 0 and s["valid"] == len(good), err
+    assert {k: s["dropped"][k] for k in bad} == bad
+    assert sum(s["dropped"].values()) == sum(bad.values())
+
+
+def test_telemetry_parses_carries_the_documented_keys_and_ends_with_the_summary(binary_replay, root):
+    s = binary_replay["summary"]
+    keys = _documented_telemetry_keys(root)
+    assert {"t_s", "state", "faults", "s", "s_ref", "valve", "roll_rad", "jitter_us", "intensity"} <= keys
+    msgs = [json.loads(d) for d in binary_replay["telemetry"]]  # every datagram is one JSON object
+    assert all(isinstance(m, dict) and set(m) == keys for m in msgs), set(msgs[0]) ^ keys
+    # flat: no nested objects; arrays of numbers (PlotJuggler's s[0]) and the faults' names
+    assert all(not isinstance(v, dict) for m in msgs for v in m.values())
+    assert all(len(d) <= 1472 for d in binary_replay["telemetry"])  # one Ethernet frame each
+    assert all(m["state"] in STATES and set(m["faults"]) <= set(_core.fault_names()) for m in msgs)
+    t = np.array([m["t_s"] for m in msgs[:-1]])  # the final one is the end's, off the grid
+    np.testing.assert_allclose(np.diff(t), 0.02, atol=1e-9)  # 50 Hz of loop time, none lost on loopback
+    run_s = s["samples"] / 2000.0
+    assert len(msgs) >= 0.9 * run_s * 50 and len(msgs) == s["telemetry_sent"]  # every one sent was received
+    final = msgs[-1]
+    assert final["final"] and sum(m["final"] for m in msgs) == 1
+    assert final["state"] == s["state"] and final["faults"] == s["faults"]
+    for key in ("datagrams", "valid", "sequence_resets", "kernel_drops", "ring_drops", "unread_at_exit", "late_steps",
+                "missed_periods", "log_drops", "commands", "extrapolated", "held", "engage_refused",
+                "governed_samples"):  # fmt: skip
+        assert final[key] == s[key], key
+    assert {k[8:]: v for k, v in final.items() if k.startswith("dropped_")} == s["dropped"]
+    # the same figures: the summary prints them to the µs, the telemetry to 7 digits
+    np.testing.assert_allclose(final["jitter_us"], s["jitter_us"], atol=0.5 + 1e-6, rtol=1e-6)
+    np.testing.assert_allclose(final["latency_us"], s["latency_us"], atol=0.5 + 1e-6, rtol=1e-6)
+    assert s["latency_cues"] > 0.8 * s["valid"]  # the cues after the engage reached the valves, and were timed
+    engaged = [m for m in msgs if m["state"] == "ENGAGED"]
+    assert engaged and all(m["enable"] and abs(m["roll_rad"]) < 0.2 for m in engaged)
+
+
+def test_the_monitor_renders_a_recorded_stream_without_a_terminal(binary_replay):
+    import io
+
+    from loadersim.monitor import replay
+
+    buf = io.StringIO()
+    assert replay(binary_replay["record"], every_s=5.0, out=buf) == 0
+    frames = buf.getvalue().split("\n\n")
+    s = binary_replay["summary"]
+    assert len(frames) >= 4  # one per 5 s of telemetry time, and the last
+    last = frames[-2] if not frames[-1].strip() else frames[-1]
+    assert f"state {s['state']}" in last and "(final)" in last and "faults    none" in last
+    assert f"{s['datagrams']} datagrams, {s['valid']} valid" in last
+    assert f"out_of_order {s['dropped']['out_of_order']}" in last
+    engaged = next(f for f in frames if "state ENGAGED" in f)
+    for name in ("s1", "s4"):
+        plot = next(line for line in engaged.splitlines() if line.startswith(f"{name} plot"))
+        assert sum(c in "▁▂▃▄▅▆▇█" for c in plot) >= 10  # a moving plot of the length
+    # from the command line too, and a file that is no telemetry is refused naming it
+    from loadersim.cli import main
+
+    bogus = binary_replay["record"].with_name("bogus.jsonl")
+    bogus.write_text("not json\n")
+    assert main(["monitor", "--replay", str(bogus)]) == 2
+
+
+def test_the_monitor_listens_records_and_stops_at_the_final_datagram(binary_replay, tmp_path):
+    import io
+    import threading
+
+    from loadersim.monitor import listen
+
+    port = _free_port()
+    record, buf = tmp_path / "rec.jsonl", io.StringIO()
+    done = {}
+    th = threading.Thread(
+        target=lambda: done.update(code=listen(("127.0.0.1", port), record=record, duration_s=30, out=buf))
+    )
+    th.start()
+    time.sleep(0.3)
+    sent = binary_replay["telemetry"][-60:]  # the last 1.2 s of a run, ending with its final datagram
+    with socket.socket(socket.AF_INET, socket.SOCK_DGRAM) as sock:
+        sock.sendto(b"{not telemetry", ("127.0.0.1", port))
+        for d in sent:
+            sock.sendto(d, ("127.0.0.1", port))
+            time.sleep(0.002)
+    th.join(timeout=10)
+    assert not th.is_alive() and done["code"] == 0  # it stopped at the final datagram, long before 30 s
+    assert record.read_text().splitlines() == [d.decode() for d in sent]  # recorded as received, the bad one not
+    text = buf.getvalue()
+    assert "(final)" in text and "(1 datagrams were not telemetry)" in text
+    assert f"127.0.0.1:{port}, newest" in text  # the age of the newest datagram is shown

@@ -450,6 +450,8 @@ void live(std::vector<Field>& out) {
             [](P& c) -> int& { return c.live.overrun_consecutive; });
   t.real("stall_limit_s", "s", left_open(0, 1), "a wake-up later than this (the loop stalled) latches overrun at once",
          lv(&LiveParams::stall_limit_s));
+  t.real("telemetry_rate_hz", "Hz", closed(50, 100), "telemetry datagrams per second (--telemetry); must divide the controller rate",
+         lv(&LiveParams::telemetry_rate_hz));
   t.real("cue_omega_max_radps", "rad/s", left_open(0, 100), "a cue's rate beyond this is dropped as out of range",
          lim(&CueLimits::omega_max_radps));
   t.real("cue_force_max_mps2", "m/s2", left_open(0, 1000), "a cue's specific force beyond this is dropped as out of range",

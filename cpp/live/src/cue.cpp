@@ -14,6 +14,10 @@ const char* to_string(Drop reason) noexcept {
     case Drop::kOutOfRange: return "out_of_range";
     case Drop::kOutOfOrder: return "out_of_order";
     case Drop::kDuplicate: return "duplicate";
+    case Drop::kBadMagic: return "bad_magic";
+    case Drop::kBadVersion: return "bad_version";
+    case Drop::kBadLength: return "bad_length";
+    case Drop::kBadCrc: return "bad_crc";
     case Drop::kCount: break;
   }
   return "?";
@@ -46,20 +50,115 @@ Number number(const char* p, const char* end, double& out) noexcept {
   return r.ec == std::errc() ? Number::kOk : Number::kBad;
 }
 
+// The table of the reflected CRC-32, built at compile time.
+constexpr std::array<std::uint32_t, 256> crc_table() {
+  std::array<std::uint32_t, 256> t{};
+  for (std::uint32_t i = 0; i < 256; ++i) {
+    std::uint32_t c = i;
+    for (int k = 0; k < 8; ++k) c = (c & 1u) ? 0xEDB88320u ^ (c >> 1) : c >> 1;
+    t[i] = c;
+  }
+  return t;
+}
+constexpr std::array<std::uint32_t, 256> kCrcTable = crc_table();
+
+// Little-endian fields at byte offsets, whatever the host's order.
+std::uint32_t u32_at(const unsigned char* p) noexcept {
+  return static_cast<std::uint32_t>(p[0]) | static_cast<std::uint32_t>(p[1]) << 8 |
+         static_cast<std::uint32_t>(p[2]) << 16 | static_cast<std::uint32_t>(p[3]) << 24;
+}
+std::uint16_t u16_at(const unsigned char* p) noexcept {
+  return static_cast<std::uint16_t>(p[0] | p[1] << 8);
+}
+double f64_at(const unsigned char* p) noexcept {
+  std::uint64_t u = 0;
+  for (int i = 7; i >= 0; --i) u = u << 8 | p[i];
+  double x = 0;
+  std::memcpy(&x, &u, sizeof x);
+  return x;
+}
+void put_u32(unsigned char* p, std::uint32_t v) noexcept {
+  for (int i = 0; i < 4; ++i) p[i] = static_cast<unsigned char>(v >> (8 * i));
+}
+void put_f64(unsigned char* p, double x) noexcept {
+  std::uint64_t u = 0;
+  std::memcpy(&u, &x, sizeof u);
+  for (int i = 0; i < 8; ++i) p[i] = static_cast<unsigned char>(u >> (8 * i));
+}
+
+bool is_text(const char* data, std::size_t n) noexcept {
+  for (std::size_t i = 0; i < n; ++i) {
+    const unsigned char c = static_cast<unsigned char>(data[i]);
+    if (c < 0x20 || c > 0x7e) return false;
+  }
+  return true;
+}
+
+// The range checks a text and a binary cue share; v = {t_s, six values}.
+Message checked(MessageKind kind, std::uint32_t seq, const double* v, const CueLimits& lim) noexcept {
+  if (v[0] < 0 || v[0] > kMaxTime_s) return invalid(Drop::kOutOfRange);
+  Message m;
+  m.kind = kind;
+  m.seq = seq;
+  m.t_s = v[0];
+  const int n = kind == MessageKind::kCue ? 6 : 2;
+  for (int i = 0; i < n; ++i) {
+    const double bound = kind == MessageKind::kPose ? lim.angle_max_rad : (i < 3 ? lim.omega_max_radps : lim.force_max_mps2);
+    if (std::abs(v[i + 1]) > bound) return invalid(Drop::kOutOfRange);
+    m.value[static_cast<std::size_t>(i)] = v[i + 1];
+  }
+  return m;
+}
+
+// A datagram that starts with the magic.
+Message parse_binary(const unsigned char* p, std::size_t size, const CueLimits& lim) noexcept {
+  if (size < 6) return invalid(Drop::kBadLength);
+  if (u16_at(p + 4) != BinaryPacket::kVersion) return invalid(Drop::kBadVersion);
+  if (size != BinaryPacket::kSize) return invalid(Drop::kBadLength);
+  if (crc32(p, BinaryPacket::kCrcOffset) != u32_at(p + BinaryPacket::kCrcOffset)) return invalid(Drop::kBadCrc);
+  const std::uint16_t flags = u16_at(p + 6);
+  if (flags > BinaryPacket::kFlagPose) return invalid(Drop::kMalformed);
+  double v[7];
+  for (int i = 0; i < 7; ++i) {
+    v[i] = f64_at(p + 12 + 8 * i);
+    if (!std::isfinite(v[i])) return invalid(Drop::kNonFinite);
+  }
+  return checked(flags == BinaryPacket::kFlagPose ? MessageKind::kPose : MessageKind::kCue, u32_at(p + 8), v, lim);
+}
+
 }  // namespace
+
+std::uint32_t crc32(const unsigned char* data, std::size_t size) noexcept {
+  std::uint32_t c = 0xFFFFFFFFu;
+  for (std::size_t i = 0; i < size; ++i) c = kCrcTable[(c ^ data[i]) & 0xFFu] ^ (c >> 8);
+  return c ^ 0xFFFFFFFFu;
+}
+
+void write_binary_packet(unsigned char* out, std::uint32_t seq, double t_s, const std::array<double, 6>& value,
+                         bool pose) noexcept {
+  put_u32(out, BinaryPacket::kMagic);
+  out[4] = static_cast<unsigned char>(BinaryPacket::kVersion & 0xFF);
+  out[5] = static_cast<unsigned char>(BinaryPacket::kVersion >> 8);
+  out[6] = pose ? 1 : 0;
+  out[7] = 0;
+  put_u32(out + 8, seq);
+  put_f64(out + 12, t_s);
+  for (std::size_t i = 0; i < 6; ++i) put_f64(out + 20 + 8 * i, value[i]);
+  put_u32(out + BinaryPacket::kCrcOffset, crc32(out, BinaryPacket::kCrcOffset));
+}
 
 Message parse_message(const char* data, std::size_t size, const CueLimits& lim) noexcept {
   if (data == nullptr || size == 0 || size > 512) return invalid(Drop::kMalformed);
+  const auto* bytes = reinterpret_cast<const unsigned char*>(data);
+  // the magic makes a binary packet; a datagram of the packet's size that is not text is a packet whose magic broke
+  if (size >= 4 && u32_at(bytes) == BinaryPacket::kMagic) return parse_binary(bytes, size, lim);
   std::size_t n = size;
   if (data[n - 1] == '\n') {  // one "\n" or "\r\n" may end the line
     --n;
     if (n > 0 && data[n - 1] == '\r') --n;
   }
   if (n == 0) return invalid(Drop::kMalformed);
-  for (std::size_t i = 0; i < n; ++i) {  // printable ASCII only: a NUL or a control byte is malformed
-    const unsigned char c = static_cast<unsigned char>(data[i]);
-    if (c < 0x20 || c > 0x7e) return invalid(Drop::kMalformed);
-  }
+  if (!is_text(data, n)) return invalid(size == BinaryPacket::kSize ? Drop::kBadMagic : Drop::kMalformed);
   // commands
   const char* sp = static_cast<const char*>(std::memchr(data, ' ', n));
   const std::size_t word = sp ? static_cast<std::size_t>(sp - data) : n;
@@ -109,24 +208,8 @@ Message parse_message(const char* data, std::size_t size, const CueLimits& lim) 
     finite = finite && (got == Number::kTooLarge || std::isfinite(v[i]));
   }
   if (!finite) return invalid(Drop::kNonFinite);
-  if (huge || v[1] < 0 || v[1] > kMaxTime_s) return invalid(Drop::kOutOfRange);
-  m.seq = seq;
-  m.t_s = v[1];
-  if (count == 8) {
-    m.kind = MessageKind::kCue;
-    for (int i = 0; i < 6; ++i) {
-      const double bound = i < 3 ? lim.omega_max_radps : lim.force_max_mps2;
-      if (std::abs(v[i + 2]) > bound) return invalid(Drop::kOutOfRange);
-      m.value[static_cast<std::size_t>(i)] = v[i + 2];
-    }
-  } else {
-    m.kind = MessageKind::kPose;
-    for (int i = 0; i < 2; ++i) {
-      if (std::abs(v[i + 2]) > lim.angle_max_rad) return invalid(Drop::kOutOfRange);
-      m.value[static_cast<std::size_t>(i)] = v[i + 2];
-    }
-  }
-  return m;
+  if (huge) return invalid(Drop::kOutOfRange);
+  return checked(count == 8 ? MessageKind::kCue : MessageKind::kPose, seq, v + 1, lim);
 }
 
 bool CueStream::offer(const Message& m, double arrival_s) noexcept {
@@ -154,7 +237,7 @@ bool CueStream::offer(const Message& m, double arrival_s) noexcept {
   if (count_ == 0 || reset) offset_s_ = arrival_s - m.t_s;
   if (count_ > 0 && (reset || at(count_ - 1).pose != pose)) count_ = 0;  // a new start: no interpolation across it
   head_ = (head_ + 1) % kHistory;
-  hist_[static_cast<std::size_t>(head_)] = Point{m.t_s, Vector2(m.value[0], m.value[1]), pose};
+  hist_[static_cast<std::size_t>(head_)] = Point{m.t_s, arrival_s, Vector2(m.value[0], m.value[1]), pose};
   count_ = std::min(count_ + 1, kHistory);
   last_seq_ = m.seq;
   last_arrival_s_ = arrival_s;
@@ -169,6 +252,7 @@ bool CueStream::sample(double t_s, Vector2& out, bool& pose) noexcept {
   const double tq = t_s - offset_s_ - params_.playback_delay_s;  // sender time to play
   if (tq <= at(0).t_s) {
     out = at(0).v;
+    used_arrival_s_ = at(0).arrival_s;
     return true;
   }
   if (tq <= newest.t_s) {  // the pair around the play time, searched from the newest
@@ -177,8 +261,10 @@ bool CueStream::sample(double t_s, Vector2& out, bool& pose) noexcept {
     const Point& a = at(i - 1);
     const Point& b = at(i);
     out = a.v + (tq - a.t_s) / (b.t_s - a.t_s) * (b.v - a.v);
+    used_arrival_s_ = b.arrival_s;
     return true;
   }
+  used_arrival_s_ = newest.arrival_s;
   double over = tq - newest.t_s;
   if (count_ < 2 || over > params_.horizon_s) {  // past the horizon: held where the extrapolation reached it
     over = params_.horizon_s;

@@ -15,6 +15,12 @@ ConfigError LiveController::configure(const Supervisor& supervisor, const Planne
   if (!in(p.estop_enable_delay_s, 0, 1, false)) return {"live.estop_enable_delay_s", "must be in [0, 1] s"};
   if (p.overrun_consecutive < 1 || p.overrun_consecutive > 1000) return {"live.overrun_consecutive", "must be in [1, 1000]"};
   if (!in(p.stall_limit_s, 0, 1, true)) return {"live.stall_limit_s", "must be in (0, 1] s"};
+  if (!in(p.telemetry_rate_hz, 50, 100, false)) return {"live.telemetry_rate_hz", "must be in [50, 100] Hz"};
+  {
+    const double per = 1.0 / (planner.dt_s() * p.telemetry_rate_hz);  // loop samples per telemetry datagram
+    if (std::abs(per - std::round(per)) > 1e-9 * per)
+      return {"live.telemetry_rate_hz", "must divide the controller rate (a whole number of samples per datagram)"};
+  }
   if (!in(p.limits.omega_max_radps, 0, 100, true)) return {"live.cue_omega_max_radps", "must be in (0, 100] rad/s"};
   if (!in(p.limits.force_max_mps2, 0, 1000, true)) return {"live.cue_force_max_mps2", "must be in (0, 1000] m/s2"};
   if (!in(p.limits.angle_max_rad, 0, 1.5, true)) return {"live.cue_angle_max_rad", "must be in (0, 1.5] rad"};

@@ -6,7 +6,7 @@ import collections.abc
 import numpy
 import numpy.typing
 import typing
-__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'LiveParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Planner', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'config_fields', 'config_markdown', 'fault_names', 'govern_reference', 'pid_linear', 'pid_response', 'planner_limits', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
+__all__: list[str] = ['ActuatorBodyParams', 'AxisGains', 'AxisPair', 'BINARY_PACKET_MAGIC', 'BINARY_PACKET_SIZE', 'BINARY_PACKET_VERSION', 'ConfigField', 'ConfigFileError', 'ConfigParams', 'Controller', 'ControllerLinearization', 'ControllerParams', 'CylinderPair', 'CylinderParams', 'HydraulicParams', 'LiveParams', 'Mechanism', 'MechanismParams', 'PidGains', 'PidLinear', 'PlanParams', 'Planner', 'Plant', 'PlantTruth', 'RockerBodyParams', 'SensorParams', 'ServoAxisModel', 'ServoModel', 'SimulationParams', 'Simulator', 'SupervisorParams', 'SupplyParams', 'ValvePair', 'ValveParams', 'apply_truth', 'binary_packet', 'config_fields', 'config_markdown', 'crc32', 'drop_reasons', 'fault_names', 'govern_reference', 'parse_message', 'pid_linear', 'pid_response', 'planner_limits', 'read_config', 'simulate_batch', 'validate_config', 'write_config']
 class RockerBodyParams:
     def __init__(self) -> None:
         ...
@@ -1123,6 +1123,12 @@ class LiveParams:
     @stall_limit_s.setter
     def stall_limit_s(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
+    @property
+    def telemetry_rate_hz(self) -> float:
+        ...
+    @telemetry_rate_hz.setter
+    def telemetry_rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
 class ConfigParams:
     """
     C++ config::ConfigParams (cpp/config/schema.hpp): every section of a configuration
@@ -1219,6 +1225,10 @@ def apply_truth(truth: PlantTruth, mechanism: MechanismParams, hydraulics: Hydra
     """
     The true plant's (MechanismParams, HydraulicParams): the nominal ones scaled by the truth's factors.
     """
+def binary_packet(seq: typing.SupportsInt | typing.SupportsIndex, t_s: typing.SupportsFloat | typing.SupportsIndex, value: typing.Annotated[collections.abc.Sequence[typing.SupportsFloat | typing.SupportsIndex], "FixedSize(6)"], pose: bool = False) -> bytes:
+    """
+    C++ write_binary_packet: the 72-byte binary cue packet (cpp/live/cue.hpp), value = ω x, y, z, f x, y, z (a pose: roll, pitch, then four zeros)
+    """
 def config_fields() -> list[ConfigField]:
     """
     The configuration table, in document order (C++ config::config_fields()).
@@ -1227,6 +1237,14 @@ def config_markdown() -> str:
     """
     docs/configuration.md, generated from the table.
     """
+def crc32(data: bytes) -> int:
+    """
+    C++ crc32: CRC-32 as zlib.crc32
+    """
+def drop_reasons() -> list:
+    """
+    the cue parser's and stream's drop reasons, as the exit summary and the telemetry spell them
+    """
 def fault_names() -> list[str]:
     """
     The names of the fault word's bits, bit 0 first (C++ fault_name, supervisor.hpp).
@@ -1234,6 +1252,10 @@ def fault_names() -> list[str]:
 def govern_reference(s_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], v_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], a_d: typing.Annotated[numpy.typing.ArrayLike, numpy.float64], s_min: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], s_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], v_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], a_max: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"], dt_s: typing.SupportsFloat | typing.SupportsIndex, a_rest: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ..., a_drop: typing.Annotated[numpy.typing.ArrayLike, numpy.float64, "[2, 1]"] = ...) -> tuple[numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.float64], numpy.typing.NDArray[numpy.int32]]:
     """
     Pass-through reference governor (cpp/controller/governor.hpp) over N samples of both axes.
+    """
+def parse_message(data: bytes) -> dict:
+    """
+    C++ parse_message with the default [live] cue limits: {kind, reason | seq, t_s, value | command, intensity}
     """
 def pid_linear(gains: PidGains, dt_s: typing.SupportsFloat | typing.SupportsIndex) -> PidLinear:
     ...
@@ -1261,4 +1283,7 @@ def write_config(params: ConfigParams) -> typing.Any:
     """
     The complete document for `params` as a dict (C++ config::write).
     """
+BINARY_PACKET_MAGIC: int = 1280527665
+BINARY_PACKET_SIZE: int = 72
+BINARY_PACKET_VERSION: int = 1
 __version__: str = '0.1.0'

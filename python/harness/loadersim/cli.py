@@ -397,6 +397,38 @@ def _bode(found, path) -> None:
     plt.close(fig)
 
 
+def _add_live_commands(sub) -> None:
+    """`send` and `monitor`: the live controller's sender and telemetry view."""
+    sd = sub.add_parser("send", help="replay a ride as cues over UDP to loadersim-controller --live")
+    sd.add_argument("--to", required=True, help="HOST:PORT of the live controller's --listen")
+    sd.add_argument("--ride", help="an IMU log (CSV, docs/ride-log.md); default: the synthetic ride of --preset")
+    sd.add_argument("--imu-point", help="with --ride: the IMU's position in the loader frame, x,y,z in m")
+    sd.add_argument("--preset", choices=("cab", "body"), default="cab", help="synthetic ride preset (default: cab)")
+    sd.add_argument("--duration", type=float, default=60.0, help="seconds of synthetic ride (default 60)")
+    sd.add_argument("--rate-hz", type=float, default=100.0, help="cue rate (default 100)")
+    sd.add_argument("--stop-at", type=float, help="stop sending at this ride time, s")
+    sd.add_argument(
+        "--lead-in-s",
+        type=float,
+        default=0.0,
+        help="seconds at rest before the ride, which then starts with a step as plan() starts it (default 0)",
+    )
+    sd.add_argument("--lockstep", action="store_true", help="as fast as the receiver takes them (for --lockstep)")
+    sd.add_argument("--format", choices=("text", "binary"), default="text", help="cue datagrams (default: text)")
+    sd.add_argument("--loss", type=float, default=0.0, help="drop each cue with this probability (default 0)")
+    sd.add_argument("--reorder", type=float, default=0.0, help="swap a cue with the next with this probability")
+    sd.add_argument("--duplicate", type=float, default=0.0, help="send a cue twice with this probability")
+    sd.add_argument("--seed", type=int, default=0, help="seed of the impairments (default 0)")
+    sd.set_defaults(func=cmd_send)
+    mo = sub.add_parser("monitor", help="a live terminal view of loadersim-controller --live's telemetry")
+    mo.add_argument("--listen", help="HOST:PORT the controller's --telemetry sends to")
+    mo.add_argument("--replay", help="a recorded telemetry stream (JSON lines) to show instead")
+    mo.add_argument("--record", help="with --listen: also write every datagram to this file (JSON lines)")
+    mo.add_argument("--duration", type=float, help="with --listen: stop after this many seconds")
+    mo.add_argument("--every", type=float, default=1.0, help="without a terminal: a frame per this much t_s (1)")
+    mo.set_defaults(func=cmd_monitor)
+
+
 def build_parser() -> argparse.ArgumentParser:
     parser = argparse.ArgumentParser(
         prog="loadersim",
@@ -500,29 +532,14 @@ def build_parser() -> argparse.ArgumentParser:
     zr.add_argument("--overtravel-mm", type=float, default=1.5, help="reference past each stop, mm (default 1.5)")
     zr.add_argument("--out", default="out/zero", help="output folder (default: out/zero)")
     zr.set_defaults(func=cmd_zero)
-    sd = sub.add_parser("send", help="replay a ride as cues over UDP to loadersim-controller --live")
-    sd.add_argument("--to", required=True, help="HOST:PORT of the live controller's --listen")
-    sd.add_argument("--ride", help="an IMU log (CSV, docs/ride-log.md); default: the synthetic ride of --preset")
-    sd.add_argument("--imu-point", help="with --ride: the IMU's position in the loader frame, x,y,z in m")
-    sd.add_argument("--preset", choices=("cab", "body"), default="cab", help="synthetic ride preset (default: cab)")
-    sd.add_argument("--duration", type=float, default=60.0, help="seconds of synthetic ride (default 60)")
-    sd.add_argument("--rate-hz", type=float, default=100.0, help="cue rate (default 100)")
-    sd.add_argument("--stop-at", type=float, help="stop sending at this ride time, s")
-    sd.add_argument(
-        "--lead-in-s",
-        type=float,
-        default=0.0,
-        help="seconds at rest before the ride, which then starts with a step as plan() starts it (default 0)",
-    )
-    sd.add_argument("--lockstep", action="store_true", help="as fast as the receiver takes them (for --lockstep)")
-    sd.set_defaults(func=cmd_send)
+    _add_live_commands(sub)
     return parser
 
 
 def cmd_send(args: argparse.Namespace) -> int:
     """Replays a ride as cue datagrams (loadersim.live)."""
     from . import ride as rides
-    from .live import cue_lines, parse_address, send
+    from .live import cue_datagrams, impair, parse_address, send
 
     to = parse_address(args.to)
     if args.ride:
@@ -531,10 +548,28 @@ def cmd_send(args: argparse.Namespace) -> int:
         ride = rides.read_csv(args.ride, imu_point_m=_parse_point(args.imu_point))
     else:
         ride = rides.synthetic(args.duration, preset=args.preset)
-    lines = cue_lines(ride, args.rate_hz, args.stop_at, lead_in_s=args.lead_in_s)
-    n = send(lines, to, args.rate_hz, realtime=not args.lockstep)
-    print(f"loadersim send: {n} cues at {args.rate_hz:g} Hz to {args.to} ({ride.source})")
+    cues = cue_datagrams(ride, args.rate_hz, args.stop_at, lead_in_s=args.lead_in_s, format=args.format)
+    datagrams, what = impair(cues, args.loss, args.reorder, args.duplicate, args.seed)
+    n = send(datagrams, to, args.rate_hz, realtime=not args.lockstep)
+    print(
+        f"loadersim send: {n} {args.format} datagrams at {args.rate_hz:g} Hz to {args.to} ({ride.source}); "
+        f"{what.given} cues, {what.lost} lost, {what.reordered} reordered, {what.duplicated} duplicated"
+    )
     return EXIT_OK
+
+
+def cmd_monitor(args: argparse.Namespace) -> int:
+    """The telemetry as a terminal view (loadersim.monitor)."""
+    from .live import parse_address
+    from .monitor import listen, replay
+
+    if (args.listen is None) == (args.replay is None):
+        raise ValueError("monitor: give one of --listen HOST:PORT and --replay FILE")
+    if args.replay:
+        return replay(args.replay, every_s=args.every)
+    return listen(
+        parse_address(args.listen, "--listen"), record=args.record, duration_s=args.duration, every_s=args.every
+    )
 
 
 # The exit codes of every loadersim command, as the controller binary's (README, "Exit codes").

@@ -1,7 +1,8 @@
-// Cue input of the live controller: the text datagrams a vehicle simulation sends, parsed without allocation, and
-// the stream that orders, times, interpolates and watches them. Real-time safe: noexcept, no allocation.
+// Cue input of the live controller: the datagrams a vehicle simulation sends, parsed without allocation, and the
+// stream that orders, times, interpolates and watches them. Real-time safe: noexcept, no allocation.
 //
-// One datagram is one ASCII line (a trailing "\n" or "\r\n" is allowed):
+// A datagram that starts with the binary magic is a binary packet, 72 bytes, little-endian (BinaryPacket below):
+// a cue or a pose. Any other is one text line of printable ASCII (a trailing "\n" or "\r\n" allowed):
 //   cue      seq,t_s,omega_x,omega_y,omega_z,f_x,f_y,f_z   rad/s and m/s² at the IMU point, loader frame
 //   pose     seq,t_s,roll_rad,pitch_rad                     bypasses the cue chain (Moog's DOF mode)
 //   command  ENGAGE | PARK | RESET | PAUSE | RESUME | INTENSITY x   (0 ≤ x ≤ 1)
@@ -21,11 +22,15 @@ enum class CommandKind : std::uint8_t { kEngage = 0, kPark, kReset, kPause, kRes
 
 /// Why a datagram was dropped. The stream counts each.
 enum class Drop : std::uint8_t {
-  kMalformed = 0,  // not one of the three forms (field count, a field that is no number, stray bytes)
+  kMalformed = 0,  // not one of the forms (field count, a field that is no number, a byte that is not printable)
   kNonFinite,      // a NaN or infinite field
   kOutOfRange,     // a rate, force, angle or intensity beyond CueLimits, or a negative time
   kOutOfOrder,     // older than the last valid cue (seq and time behind it)
   kDuplicate,      // the same seq as the last valid cue
+  kBadMagic,       // a datagram of the packet's size, not text, that does not start with BinaryPacket::kMagic
+  kBadVersion,     // a binary packet of another version
+  kBadLength,      // a datagram with the magic but not the packet's size
+  kBadCrc,         // a binary packet whose CRC-32 does not match its bytes
   kCount,
 };
 const char* to_string(Drop reason) noexcept;
@@ -46,6 +51,27 @@ struct Message {
   CommandKind command = CommandKind::kEngage;
   double intensity = 0.0;              // INTENSITY x
 };
+
+/// The binary cue packet, little-endian, packed, in this order (72 bytes):
+///   u32 magic 0x4C534D31 ("1MSL" as bytes) · u16 version (1) · u16 flags (0 cue, 1 pose) · u32 seq · f64 t_s ·
+///   f64 × 6: ω x, y, z (rad/s), f x, y, z (m/s²); a pose uses the first two for roll, pitch (rad), and the other
+///   four are ignored but must be finite · u32 CRC-32 (zlib's crc32) over the 68 bytes before it.
+/// The checks, in order: magic, version, length, CRC, flags (malformed), then finite and in range as a text cue.
+/// A 72-byte datagram that is not text and lacks the magic is kBadMagic; any shorter or longer one, kMalformed.
+struct BinaryPacket {
+  static constexpr std::uint32_t kMagic = 0x4C534D31u;
+  static constexpr std::uint16_t kVersion = 1;
+  static constexpr std::size_t kSize = 72;
+  static constexpr std::size_t kCrcOffset = 68;
+  static constexpr std::uint16_t kFlagPose = 1;
+};
+
+/// CRC-32 (IEEE 802.3, reflected polynomial 0xEDB88320, initial and final XOR 0xFFFFFFFF): zlib's crc32(0, …).
+std::uint32_t crc32(const unsigned char* data, std::size_t size) noexcept;
+
+/// Writes a binary packet into `out` (BinaryPacket::kSize bytes): what a C++ sender calls, and the tests.
+void write_binary_packet(unsigned char* out, std::uint32_t seq, double t_s, const std::array<double, 6>& value,
+                         bool pose) noexcept;
 
 /// Parses one datagram of `size` bytes.
 Message parse_message(const char* data, std::size_t size, const CueLimits& limits) noexcept;
@@ -81,6 +107,10 @@ class CueStream {
   bool started() const noexcept { return count_ > 0; }
   /// The sender time of the newest valid point (0 before the first).
   double newest_t_s() const noexcept { return count_ > 0 ? at(count_ - 1).t_s : 0.0; }
+  /// The arrival (loop time) of the newest point the last sample() used: the upper one of the pair it
+  /// interpolated, or the newest when it extrapolated or held; −1 before the first sample. A value that moves on
+  /// marks the first sample, and so the first valve command, that a newly arrived cue reaches.
+  double used_arrival_s() const noexcept { return used_arrival_s_; }
 
   // ---- counters ----
   std::uint64_t offered = 0;                                   // every message given to offer()
@@ -93,6 +123,7 @@ class CueStream {
  private:
   struct Point {
     double t_s = 0;  // sender time
+    double arrival_s = 0;  // loop time
     Vector2 v = Vector2::Zero();
     bool pose = false;
   };
@@ -104,6 +135,7 @@ class CueStream {
   std::uint32_t last_seq_ = 0;
   double offset_s_ = 0;  // loop time − sender time, set at the first cue and at each sequence reset
   double last_arrival_s_ = 0;
+  double used_arrival_s_ = -1;
 };
 
 }  // namespace loadersim

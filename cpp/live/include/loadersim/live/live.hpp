@@ -35,6 +35,7 @@ struct LiveParams {
   double estop_enable_delay_s = 0.5;      // the enable drops this long after an e-stop, ≤ 1 s
   int overrun_consecutive = 5;            // this many consecutive late steps latch `overrun` (one is counted only)
   double stall_limit_s = 0.05;            // a wake-up later than this (the loop stalled) latches `overrun` at once
+  double telemetry_rate_hz = 50.0;        // telemetry datagrams per second (--telemetry), a divisor of the loop rate
   CueLimits limits;
 };
 
