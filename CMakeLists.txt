@@ -19,6 +19,25 @@ option(LOADERSIM_BUILD_PYTHON "Build the pybind11 module loadersim._core" ${load
 option(LOADERSIM_WARNINGS_AS_ERRORS "Treat compiler warnings as errors" OFF)
 option(LOADERSIM_BUILD_CLI "Build the loadersim-controller binary (needs libtomlplusplus-dev)" ON)
 option(LOADERSIM_NATIVE "Compile for the build machine's CPU (-march=native); off for portable binaries" OFF)
+option(LOADERSIM_FUZZ "Build the fuzz targets with libFuzzer (needs clang, e.g. clang++-14 and libclang-rt-14-dev)" OFF)
+set(LOADERSIM_SANITIZE "" CACHE STRING
+    "Build everything with these sanitizers, e.g. address,undefined (a UBSan report then fails the run)")
+
+if(LOADERSIM_SANITIZE)
+  # -fno-sanitize-recover: UBSan's reports abort instead of printing and going on, so that a test fails on one
+  # -O1 -g1: the sanitizers' usual level; -O2/-O3 with ASan takes minutes a file on the Eigen-heavy sources
+  add_compile_options(-fsanitize=${LOADERSIM_SANITIZE} -fno-sanitize-recover=undefined -fno-omit-frame-pointer -O1 -g1)
+  add_link_options(-fsanitize=${LOADERSIM_SANITIZE})
+  if(LOADERSIM_SANITIZE MATCHES "address")
+    add_compile_definitions(LOADERSIM_ASAN=1)  # clang has no __SANITIZE_ADDRESS__ before version 15
+  endif()
+endif()
+if(LOADERSIM_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "LOADERSIM_FUZZ needs clang (-DCMAKE_CXX_COMPILER=clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link)  # coverage of every library the targets call
+endif()
 
 set(CMAKE_CXX_STANDARD 17)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -58,6 +77,7 @@ add_subdirectory(cpp/sim)
 add_subdirectory(cpp/planner)
 add_subdirectory(cpp/config)
 add_subdirectory(cpp/live)
+add_subdirectory(cpp/inputs)
 if(LOADERSIM_BUILD_CLI)
   include(GNUInstallDirs)
   add_subdirectory(cpp/cli)
@@ -71,6 +91,10 @@ if(LOADERSIM_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
 endif()
+if(LOADERSIM_BUILD_TESTS OR LOADERSIM_FUZZ)
+  enable_testing()
+  add_subdirectory(fuzz)
+endif()
 
 if(LOADERSIM_BUILD_BENCH)
   add_subdirectory(bench)
@@ -80,12 +104,12 @@ endif()
 if(NOT SKBUILD)
   include(GNUInstallDirs)
   include(CMakePackageConfigHelpers)
-  install(TARGETS loadersim_kinematics loadersim_hydraulics loadersim_plant loadersim_controller loadersim_sim loadersim_planner loadersim_config loadersim_live loadersim_warnings
+  install(TARGETS loadersim_kinematics loadersim_hydraulics loadersim_plant loadersim_controller loadersim_sim loadersim_planner loadersim_config loadersim_live loadersim_inputs loadersim_warnings
           EXPORT loadersimTargets
           ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
           LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR}
           INCLUDES DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
-  install(DIRECTORY cpp/kinematics/include/ cpp/hydraulics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/ cpp/planner/include/ cpp/config/include/ cpp/live/include/
+  install(DIRECTORY cpp/kinematics/include/ cpp/hydraulics/include/ cpp/plant/include/ cpp/controller/include/ cpp/sim/include/ cpp/planner/include/ cpp/config/include/ cpp/live/include/ cpp/inputs/include/
           DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
   install(EXPORT loadersimTargets NAMESPACE loadersim:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/loadersim)
   configure_package_config_file(cmake/loadersimConfig.cmake.in

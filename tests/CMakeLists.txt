@@ -26,8 +26,9 @@ add_executable(loadersim_tests
   cpp/test_config.cpp
   cpp/test_planner.cpp
   cpp/test_live.cpp
+  cpp/test_inputs.cpp
 )
-target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim_kinematics_oracle loadersim::plant loadersim::controller loadersim::sim loadersim::config loadersim::planner loadersim::live GTest::gtest GTest::gtest_main loadersim_warnings)
+target_link_libraries(loadersim_tests PRIVATE loadersim::kinematics loadersim_kinematics_oracle loadersim::plant loadersim::controller loadersim::sim loadersim::config loadersim::planner loadersim::live loadersim::inputs GTest::gtest GTest::gtest_main loadersim_warnings)
 gtest_discover_tests(loadersim_tests DISCOVERY_TIMEOUT 60)
 
 # The exported package works for another CMake project: install into the build tree, then configure and

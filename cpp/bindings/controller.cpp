@@ -1,6 +1,8 @@
 // Bindings of cpp/controller: the PID, the controller's and the supervisor's parameters, the governor, the ServoModel and the Controller.
 #include "common.hpp"
 
+#include "loadersim/config/schema.hpp"
+
 #include "loadersim/controller/governor.hpp"
 #include "loadersim/controller/linearize.hpp"
 #include "loadersim/controller/pid.hpp"
@@ -81,6 +83,21 @@ void bind_params(py::module_& mod) {
   pair_member(controller_params, "axis", &ControllerParams::axis, "the two axes' gains (items write through)");
   py::class_<SupervisorParams>(mod, "SupervisorParams")
       .def(py::init<>())
+      .def_property(
+          "soft_limits",
+          [](const SupervisorParams& p) {  // spelled as the configuration table spells it
+            config::ConfigParams c;
+            c.system.supervisor = p;
+            return config::find_field("supervisor.soft_limits")->get(c).text;
+          },
+          [](SupervisorParams& p, const std::string& v) {
+            config::ConfigParams c;
+            c.system.supervisor = p;
+            if (const ConfigError e = config::assign(c, "supervisor.soft_limits", config::Node::of_text(v)))
+              throw py::value_error(e.what());
+            p = c.system.supervisor;
+          })
+      .def_readwrite("soft_margin_m", &SupervisorParams::soft_margin_m)
       .def_readwrite("soft_min_m", &SupervisorParams::soft_min_m)
       .def_readwrite("soft_max_m", &SupervisorParams::soft_max_m)
       .def_readwrite("velocity_limit_mps", &SupervisorParams::velocity_limit_mps)

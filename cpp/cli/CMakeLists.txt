@@ -7,7 +7,7 @@ if(NOT tomlplusplus_FOUND)
 endif()
 find_package(Threads REQUIRED)
 add_executable(loadersim-controller main.cpp config_file.cpp live_io.cpp live_loop.cpp)
-target_link_libraries(loadersim-controller PRIVATE loadersim::config loadersim::live tomlplusplus::tomlplusplus Threads::Threads loadersim_warnings)
+target_link_libraries(loadersim-controller PRIVATE loadersim::config loadersim::inputs loadersim::live tomlplusplus::tomlplusplus Threads::Threads loadersim_warnings)
 target_compile_definitions(loadersim-controller PRIVATE LOADERSIM_VERSION="${PROJECT_VERSION}")
 if(SKBUILD)
   # pip install: the wheel's scripts directory, which pip installs into the environment's bin/ (Scripts\ on

@@ -1,5 +1,7 @@
 #include "config_file.hpp"
 
+#include <cstdio>
+#include <fstream>
 #include <sstream>
 #include <toml++/toml.h>
 
@@ -55,20 +57,51 @@ bool apply(const std::string& path, const config::Node& doc, FileConfig& cfg, co
 
 }  // namespace
 
-bool parse_toml(const std::string& path, config::Node& doc, std::string& error) {
+bool parse_toml_text(std::string_view text, const std::string& path, config::Node& doc, std::string& error) {
+  if (text.size() > kMaxConfigBytes)
+    return error = path + ": " + std::to_string(text.size()) + " bytes; a configuration is at most " +
+                   std::to_string(kMaxConfigBytes), false;
   toml::table table;
   try {  // this toml++ build reports parse errors as exceptions (non-real-time code: fine)
-    table = toml::parse_file(path);
+    table = toml::parse(text, path);
   } catch (const toml::parse_error& e) {
+    // toml++ quotes the character it saw, which may be a newline or another control byte: escaped, so that the
+    // message stays one line (found by fuzz_config)
+    std::string what;
+    for (const char c : e.description()) {
+      if (static_cast<unsigned char>(c) >= 0x20 && c != 0x7f) {
+        what += c;
+      } else {
+        char hex[8];
+        std::snprintf(hex, sizeof hex, "\\x%02x", static_cast<unsigned char>(c));
+        what += c == '\n' ? std::string("\\n") : c == '\t' ? std::string("\\t") : std::string(hex);
+      }
+    }
     std::ostringstream o;
-    if (e.source().begin.line == 0) o << path << ": cannot read or parse: " << e.description();
-    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << e.description();
+    if (e.source().begin.line == 0) o << path << ": cannot parse: " << what;
+    else o << path << ":" << e.source().begin.line << ":" << e.source().begin.column << ": not valid TOML: " << what;
     error = o.str();
     return false;
   }
   doc = convert(path, table);
   doc.where = path + ":1:1";
   return true;
+}
+
+bool parse_toml(const std::string& path, config::Node& doc, std::string& error) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) return error = path + ": cannot read", false;
+  std::string text;
+  char buf[1 << 16];
+  while (in.read(buf, sizeof buf) || in.gcount() > 0) {  // stops reading once past the limit
+    text.append(buf, static_cast<std::size_t>(in.gcount()));
+    if (text.size() > kMaxConfigBytes) break;
+  }
+  if (in.bad()) return error = path + ": cannot read (the read failed)", false;
+  if (text.size() > kMaxConfigBytes)  // read only this far: its real size is not known
+    return error = path + ": more than " + std::to_string(kMaxConfigBytes) + " bytes; a configuration is at most " +
+                   std::to_string(kMaxConfigBytes), false;
+  return parse_toml_text(text, path, doc, error);
 }
 
 std::string FileConfig::locate(const std::string& field) const {
@@ -83,6 +116,14 @@ std::string FileConfig::locate(const std::string& field) const {
   return path;
 }
 
+bool read_config_text(std::string_view text, const std::string& path, FileConfig& out, std::string& error) {
+  out = FileConfig{};
+  out.path = path;
+  config::Node doc;
+  if (!parse_toml_text(text, path, doc, error)) return false;
+  return apply(path, doc, out, {}, error);
+}
+
 bool read_config(const std::string& path, FileConfig& out, std::string& error) {
   out = FileConfig{};
   out.path = path;
@@ -91,13 +132,25 @@ bool read_config(const std::string& path, FileConfig& out, std::string& error) {
   return apply(path, doc, out, {}, error);
 }
 
-bool read_gains(const std::string& path, FileConfig& cfg, std::string& error) {
-  config::Node doc;
-  if (!parse_toml(path, doc, error)) return false;
+namespace {
+config::ReadOptions gain_options() {
   config::ReadOptions options;
   options.sections = {"controller"};
   options.sections_message = "a gain file holds only the [controller] section";
-  return apply(path, doc, cfg, options, error);
+  return options;
+}
+}  // namespace
+
+bool read_gains_text(std::string_view text, const std::string& path, FileConfig& cfg, std::string& error) {
+  config::Node doc;
+  if (!parse_toml_text(text, path, doc, error)) return false;
+  return apply(path, doc, cfg, gain_options(), error);
+}
+
+bool read_gains(const std::string& path, FileConfig& cfg, std::string& error) {
+  config::Node doc;
+  if (!parse_toml(path, doc, error)) return false;
+  return apply(path, doc, cfg, gain_options(), error);
 }
 
 bool build_simulator(const FileConfig& cfg, Simulator& sim, std::string& error) {

@@ -17,12 +17,14 @@
 #include <cstring>
 #include <fstream>
 #include <iostream>
+#include <new>
 #include <optional>
 #include <sstream>
 #include <string>
 #include <vector>
 
 #include "config_file.hpp"
+#include "loadersim/inputs/reference.hpp"
 #include "live_loop.hpp"
 
 #ifndef LOADERSIM_VERSION
@@ -92,23 +94,6 @@ int usage(std::ostream& os, int code) {
   return code;
 }
 
-std::string trim(const std::string& s) {
-  const auto b = s.find_first_not_of(" \t\r");
-  const auto e = s.find_last_not_of(" \t\r");
-  return b == std::string::npos ? "" : s.substr(b, e - b + 1);
-}
-
-/// The comma-separated fields of a trimmed, non-empty line, each trimmed; a trailing comma gives an empty last
-/// field (getline drops it).
-std::vector<std::string> split_fields(const std::string& l) {
-  std::vector<std::string> fields;
-  std::stringstream ss(l);
-  std::string f;
-  while (std::getline(ss, f, ',')) fields.push_back(trim(f));
-  if (l.back() == ',') fields.push_back("");
-  return fields;
-}
-
 std::uint64_t fnv1a(const std::string& bytes) {
   std::uint64_t h = 1469598103934665603ull;
   for (unsigned char c : bytes) h = (h ^ c) * 1099511628211ull;
@@ -123,164 +108,6 @@ bool read_bytes(const std::string& path, std::string& bytes) {
   b << in.rdbuf();
   if (in.bad()) return false;
   bytes = b.str();
-  return true;
-}
-
-// ---- The reference: read and checked whole, then resampled to the controller rate.
-
-struct Reference {
-  bool lengths = true;                 // t,s1,s4 (else t,roll,pitch)
-  std::vector<double> t, a, b;         // columns 1..3
-};
-
-/// "file:line:column: ", where a message about a field starts.
-struct Where {
-  const std::string& path;
-  int line = 0;
-  std::string operator()(int col) const { return path + ":" + std::to_string(line) + ":" + std::to_string(col) + ": "; }
-};
-
-/// Checks that one sample is within reach: lengths within `overtravel_m` of the end stops when that is > 0 (the
-/// lengths header only), else the pose (roll, pitch, rad) inside the workspace box. On error sets `err`.
-bool check_reach(const Mechanism& mech, double overtravel_m, const Reference& ref, const double v[3], double roll,
-                 double pitch, const Where& where, const char* const names[3], std::string& err) {
-  const MechanismParams& mp = mech.params();
-  const double tol = 1e-9;
-  std::ostringstream o;
-  if (ref.lengths && overtravel_m > 0) {
-    for (int i = 0; i < 2; ++i) {
-      const double lo = mp.end_stop_min_m(i), hi = mp.end_stop_max_m(i);
-      if (v[i + 1] < lo - overtravel_m - tol || v[i + 1] > hi + overtravel_m + tol) {
-        o << where(i + 2) << names[i + 1] << " = " << v[i + 1] << " m lies more than end_stop_overtravel_m ("
-          << overtravel_m << " m) past the end stops [" << lo << ", " << hi << "] m";
-        return err = o.str(), false;
-      }
-    }
-    return true;
-  }
-  const double rmax = mp.workspace_roll_max_rad, pmax = mp.workspace_pitch_max_rad;
-  if (std::abs(roll) <= rmax + tol && std::abs(pitch) <= pmax + tol) return true;
-  o << where(2) << "outside the workspace: roll " << roll * kDegPerRad << " deg, pitch " << pitch * kDegPerRad
-    << " deg (limits ±" << rmax * kDegPerRad << " × ±" << pmax * kDegPerRad << " deg)";
-  return err = o.str(), false;
-}
-
-// Reads and checks the whole reference file. Returns kExitOk, or with one line in `err` kExitBadInput (a file
-// that cannot be opened or is malformed) or kExitIo (a read that failed).
-// `overtravel_m` > 0 (the supervisor's end_stop_overtravel_m: commissioning, a zeroing sweep): lengths may reach
-// that far past the end stops instead of staying inside the workspace box.
-int read_reference(const std::string& path, const Mechanism& mech, double overtravel_m, Reference& ref,
-                   std::string& err) {
-  std::ifstream in(path);
-  if (!in) return err = path + ": cannot read", kExitBadInput;
-  errno = 0;
-  std::string line;
-  Where where{path};
-  while (std::getline(in, line)) {  // the header
-    ++where.line;
-    const std::string l = trim(line);
-    if (l.empty() || l[0] == '#') continue;
-    const std::vector<std::string> names = split_fields(l);
-    if (names == std::vector<std::string>{"t", "s1", "s4"}) ref.lengths = true;
-    else if (names == std::vector<std::string>{"t", "roll", "pitch"}) ref.lengths = false;
-    else
-      return err = where(1) + "header must be 't,s1,s4' (s, m) or 't,roll,pitch' (s, rad), got '" + l + "'",
-             kExitBadInput;
-    break;
-  }
-  if (in.bad()) return err = path + ": cannot read" + reason(errno), kExitIo;
-  if (where.line == 0 || in.eof())
-    return err = path + ":" + std::to_string(std::max(where.line, 1)) +
-                 ":1: no header line (expected 't,s1,s4' or 't,roll,pitch')", kExitBadInput;
-  const char* const names[3] = {"t", ref.lengths ? "s1" : "roll", ref.lengths ? "s4" : "pitch"};
-  MechanismData d;
-  while (std::getline(in, line)) {
-    ++where.line;
-    const std::string l = trim(line);
-    if (l.empty() || l[0] == '#') continue;
-    const std::vector<std::string> fields = split_fields(l);
-    if (fields.size() != 3)
-      return err = where(1) + "expected 3 columns (" + names[0] + "," + names[1] + "," + names[2] + "), got " +
-                   std::to_string(fields.size()), kExitBadInput;
-    double v[3];
-    for (int c = 0; c < 3; ++c) {
-      char* end = nullptr;
-      v[c] = std::strtod(fields[c].c_str(), &end);
-      if (fields[c].empty() || end == nullptr || *end != '\0')
-        return err = where(c + 1) + "column '" + names[c] + "' is not a number: '" + fields[c] + "'", kExitBadInput;
-      if (!std::isfinite(v[c])) return err = where(c + 1) + "column '" + names[c] + "' is not finite", kExitBadInput;
-    }
-    if (!ref.t.empty() && !(v[0] > ref.t.back())) {
-      err = where(1) + "time must increase strictly (" + fields[0] + " after " + std::to_string(ref.t.back()) + ")";
-      return kExitBadInput;
-    }
-    double roll = v[1], pitch = v[2];
-    if (ref.lengths) {
-      if (forward(mech, d, Vector2(v[1], v[2])) != Status::kOk)
-        return err = where(2) + "lengths (" + fields[1] + ", " + fields[2] + ") cannot be assembled", kExitBadInput;
-      roll = d.roll_rad, pitch = d.pitch_rad;
-    }
-    if (!check_reach(mech, overtravel_m, ref, v, roll, pitch, where, names, err)) return kExitBadInput;
-    ref.t.push_back(v[0]);
-    ref.a.push_back(ref.lengths ? v[1] : roll);
-    ref.b.push_back(ref.lengths ? v[2] : pitch);
-  }
-  if (in.bad()) return err = path + ": cannot read" + reason(errno), kExitIo;
-  if (ref.t.size() < 2)
-    return err = path + ":" + std::to_string(where.line) + ":1: needs at least 2 samples", kExitBadInput;
-  return kExitOk;
-}
-
-/// The reference at the controller rate: lengths (n, 2), m, and their derivatives by central differences.
-struct Trajectory {
-  int n = 0;
-  double t0_s = 0.0, dt_s = 0.0;
-  std::vector<double> s, s_dot, s_ddot;
-};
-
-/// Central differences of an (n, 2) array, one-sided at the ends.
-std::vector<double> derivative(const std::vector<double>& x, int n, double dt) {
-  std::vector<double> dx(x.size());
-  for (int k = 0; k < n; ++k)
-    for (int i = 0; i < 2; ++i) {
-      const int km = std::max(k - 1, 0), kp = std::min(k + 1, n - 1);
-      dx[2 * k + i] = (x[2 * kp + i] - x[2 * km + i]) / ((kp - km) * dt);
-    }
-  return dx;
-}
-
-bool resample(const Reference& ref, const Mechanism& mech, double dt, const std::string& path, Trajectory& tr,
-              std::string& err) {
-  const double span = ref.t.back() - ref.t.front();
-  const double max_span = 1800.0;  // 30 min at the controller rate: 3.6 M samples, about 0.7 GB of log
-  std::ostringstream o;
-  if (span < 2.0 * dt || span > max_span) {
-    o << path << ": the time column spans " << span << " s; it must cover at least two controller periods ("
-      << 2.0 * dt << " s) and at most " << max_span << " s";
-    return err = o.str(), false;
-  }
-  const int n = static_cast<int>(std::floor(span / dt + 1e-9)) + 1;
-  tr.n = n, tr.t0_s = ref.t.front(), tr.dt_s = dt;
-  tr.s.assign(2 * static_cast<std::size_t>(n), 0.0);
-  std::size_t j = 0;
-  MechanismData d;
-  for (int k = 0; k < n; ++k) {
-    const double t = ref.t.front() + k * dt;
-    while (j + 2 < ref.t.size() && ref.t[j + 1] < t) ++j;
-    const double w = std::clamp((t - ref.t[j]) / (ref.t[j + 1] - ref.t[j]), 0.0, 1.0);
-    const double a = ref.a[j] + w * (ref.a[j + 1] - ref.a[j]), b = ref.b[j] + w * (ref.b[j + 1] - ref.b[j]);
-    if (ref.lengths) {
-      tr.s[2 * k] = a, tr.s[2 * k + 1] = b;
-    } else {
-      if (inverse(mech, d, a, b) != Status::kOk) {
-        o << path << ": pose not reachable at t = " << t;
-        return err = o.str(), false;
-      }
-      tr.s[2 * k] = d.s.x(), tr.s[2 * k + 1] = d.s.y();
-    }
-  }
-  tr.s_dot = derivative(tr.s, n, dt);
-  tr.s_ddot = derivative(tr.s_dot, n, dt);
   return true;
 }
 
@@ -472,7 +299,9 @@ bool configure(const Args& args, cli::FileConfig& cfg, Simulator* sim, std::stri
 
 }  // namespace
 
-int main(int argc, char** argv) {
+namespace {
+
+int run_main(int argc, char** argv) {
   Args args;
   if (const std::optional<int> code = parse_args(argc, argv, args)) return *code;
   cli::FileConfig cfg;
@@ -490,20 +319,37 @@ int main(int argc, char** argv) {
   if (!configure(args, cfg, &sim, err)) return fail(err, kExitBadInput);
   const Mechanism& mech = sim.controller().model().mechanism();
   Reference ref;
-  if (const int code = read_reference(args.reference, mech, cfg.params.system.supervisor.end_stop_overtravel_m, ref, err))
-    return fail(err, code);
+  const ReadStatus rs = read_reference(args.reference, mech, cfg.params.system.supervisor.end_stop_overtravel_m, ref, err);
+  if (rs != ReadStatus::kOk) return fail(err, rs == ReadStatus::kIoError ? kExitIo : kExitBadInput);
   Trajectory tr;
   if (!resample(ref, mech, sim.controller().dt_s(), args.reference, tr, err)) return fail(err, kExitBadInput);
 
   std::string config_bytes;  // hashed into the log's header
   if (!read_bytes(args.config, config_bytes)) return fail(args.config + ": cannot read" + reason(errno), kExitIo);
+  Channels channels(tr.n);  // before the log is opened: a run too large for memory costs no old log
   std::ofstream log_file;
   if (!open_log(args.out, log_file, err)) return fail(err, kExitIo);
-  Channels channels(tr.n);
   const Run run = run_loop(sim, tr, channels);
   if (!write_log(log_file, args.out, args.config, fnv1a(config_bytes), args.reference, tr, channels, run.rows, err))
     return fail(err, kExitIo);
   print_summary(tr, channels, run, args.out);
   if (!stdout_ok(err)) return fail(err, kExitIo);
   return verdict(run);
+}
+
+}  // namespace
+
+// Everything that escapes the program ends here as one line and exit code 2, never as an abort: memory that cannot
+// be had (a file or a run too large for this machine), or any other exception.
+int main(int argc, char** argv) {
+  try {
+    return run_main(argc, argv);
+  } catch (const std::bad_alloc&) {
+    std::fputs("loadersim-controller: out of memory (an input too large for this machine?)\n", stderr);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "loadersim-controller: %s\n", e.what());
+  } catch (...) {
+    std::fputs("loadersim-controller: an unknown error\n", stderr);
+  }
+  return kExitBadInput;
 }

@@ -2,13 +2,6 @@
 
 #include <cstdlib>
 
-// glibc's own entry points, so the interposed malloc can forward without dlsym.
-extern "C" {
-void* __libc_malloc(std::size_t size);
-void* __libc_calloc(std::size_t n, std::size_t size);
-void* __libc_realloc(void* p, std::size_t size);
-}
-
 namespace {
 thread_local bool g_counting = false;
 thread_local std::size_t g_count = 0;
@@ -16,6 +9,25 @@ inline void note() noexcept {
   if (g_counting) ++g_count;
 }
 }  // namespace
+
+#if defined(__SANITIZE_ADDRESS__) || defined(LOADERSIM_ASAN)
+// Under AddressSanitizer the runtime owns malloc: count through its allocation hook, which sees every path
+// (malloc, calloc, realloc, aligned and sized new alike) instead of interposing malloc.
+extern "C" int __sanitizer_install_malloc_and_free_hooks(void (*malloc_hook)(const volatile void*, std::size_t),
+                                                         void (*free_hook)(const volatile void*));
+namespace {
+void on_malloc(const volatile void*, std::size_t) { note(); }
+void on_free(const volatile void*) {}
+// the runtime installs a pair only (a null hook is refused, and it returns 0): without it nothing would count
+const int g_hooks = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free) ? 1 : (std::abort(), 0);
+}  // namespace
+#else
+// glibc's own entry points, so the interposed malloc can forward without dlsym.
+extern "C" {
+void* __libc_malloc(std::size_t size);
+void* __libc_calloc(std::size_t n, std::size_t size);
+void* __libc_realloc(void* p, std::size_t size);
+}
 
 extern "C" {
 void* malloc(std::size_t size) {
@@ -31,6 +43,7 @@ void* realloc(void* p, std::size_t size) {
   return __libc_realloc(p, size);
 }
 }
+#endif
 
 namespace loadersim::test {
 std::size_t allocation_count() noexcept { return g_count; }

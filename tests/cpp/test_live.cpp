@@ -341,6 +341,17 @@ TEST(CueParser, ParsesWithoutAllocating) {
   EXPECT_EQ(kinds, 2 * static_cast<int>(MessageKind::kCue));
 }
 
+TEST(CueStream, TwoCuesANanosecondApartOrLessAreHeldNotExtrapolated) {
+  // found by fuzz_cue: cues 1e-320 s apart gave an infinite slope, and the extrapolated value was NaN
+  CueStream s(CueStreamParams{0.0, 0.05, CueLimits{}});
+  ASSERT_TRUE(s.offer(cue(0, 0.0, 0.0, -0.02), 0.0));
+  ASSERT_TRUE(s.offer(cue(1, 2.5904e-320, 0.0, 0.0), 0.0));
+  Vector2 v;
+  bool pose = false;
+  ASSERT_TRUE(s.sample(0.01, v, pose));
+  EXPECT_EQ(v, Vector2(0.0, 0.0));  // the newest, held
+}
+
 TEST(CueStream, ExtrapolationStaysInsideTheCueLimits) {
   CueStream s(CueStreamParams{0.0, 0.05, CueLimits{}});
   ASSERT_TRUE(s.offer(cue(1, 1.000000, 0.0, 0.0), 0.0));

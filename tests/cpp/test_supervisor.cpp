@@ -424,6 +424,7 @@ TEST(Supervisor, SoftLimitsPastTheEndStopsOnlyWithTheCommissioningOvertravel) {
   const Controller controller;
   const MechanismParams& mp = controller.model().mechanism().params();
   SupervisorParams p;
+  p.soft_limits = SoftLimits::kExplicit;
   p.soft_min_m = mp.end_stop_min_m - Vector2::Constant(0.002);
   p.soft_max_m = mp.end_stop_max_m + Vector2::Constant(0.002);
   Supervisor sup;
@@ -440,6 +441,39 @@ TEST(Supervisor, SoftLimitsPastTheEndStopsOnlyWithTheCommissioningOvertravel) {
     p.end_stop_overtravel_m = bad;
     EXPECT_EQ(sup.configure(controller, p).field, "supervisor.end_stop_overtravel_m") << bad;
   }
+}
+
+// Soft limits are derived from the workspace, or given; a number is never silently replaced, and 0 is a length.
+TEST(Supervisor, SoftLimitsAreDerivedOrGivenNeverBothAndZeroIsNoDefault) {
+  const Controller controller;
+  const Matrix2& ws = controller.model().mechanism().workspace_lengths();
+  Supervisor sup;
+  SupervisorParams p;  // workspace, 2 mm
+  ASSERT_TRUE(sup.configure(controller, p).ok());
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_DOUBLE_EQ(sup.params().soft_min_m(i), ws(i, 0) - 0.002);
+    EXPECT_DOUBLE_EQ(sup.params().soft_max_m(i), ws(i, 1) + 0.002);
+  }
+  EXPECT_EQ(sup.params().soft_limits, SoftLimits::kExplicit);  // params() holds the numbers in use
+  Supervisor again;
+  EXPECT_TRUE(again.configure(controller, sup.params()).ok());  // and configure the same again
+  p.soft_margin_m = 0.001;
+  ASSERT_TRUE(sup.configure(controller, p).ok());
+  EXPECT_DOUBLE_EQ(sup.params().soft_max_m(1), ws(1, 1) + 0.001);
+  p.soft_margin_m = 0.03;
+  EXPECT_EQ(sup.configure(controller, p).field, "supervisor.soft_margin_m");
+  p.soft_margin_m = 0.002;
+  p.soft_max_m(1) = 0.55;  // a number with the workspace rule: refused, not ignored
+  ConfigError e = sup.configure(controller, p);
+  EXPECT_EQ(e.field, "supervisor.soft_max_m[1]");
+  EXPECT_NE(e.message.find("\"explicit\""), std::string::npos) << e.message;
+  p.soft_limits = SoftLimits::kExplicit;  // explicit, with soft_min_m left at 0: a length of 0 m, refused
+  p.soft_max_m = Vector2(ws(0, 1) + 0.002, ws(1, 1) + 0.002);
+  e = sup.configure(controller, p);
+  EXPECT_EQ(e.field, "supervisor.soft_min_m[0]");
+  EXPECT_NE(e.message.find("inside the end stops"), std::string::npos) << e.message;
+  p.soft_min_m = Vector2(ws(0, 0) - 0.002, ws(1, 0) - 0.002);
+  EXPECT_TRUE(sup.configure(controller, p).ok());
 }
 
 // The I/O layer subtracts the calibration: with the transducers reading exactly that zero, the loop runs as with

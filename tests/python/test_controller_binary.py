@@ -51,7 +51,23 @@ def test_good_run_writes_the_log_and_a_summary(exe, root, tmp_path, kind, header
 BAD = [
     ("bad header", "t,x,y", [(0, 0.5, 0.5)], ":1:1", "header must be"),
     ("too few columns", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5)], ":3:1", "expected 3 columns"),
-    ("not a number", "t,s1,s4", [(0, 0.5, 0.5), (0.01, "abc", 0.5)], ":3:2", "column 's1' is not a number"),
+    ("not a number", "t,s1,s4", [(0, 0.5, 0.5), (0.01, "abc", 0.5)], ":3:2", "column 's1' is not a decimal number"),
+    ("a hex float", "t,s1,s4", [(0, 0.5, 0.5), (0.01, "0x1p-1", 0.5)], ":3:2", "is not a decimal number: '0x1p-1'"),
+    ("a leading plus", "t,s1,s4", [(0, 0.5, 0.5), (0.01, "+0.5", 0.5)], ":3:2", "is not a decimal number: '+0.5'"),
+    (
+        "an embedded NUL",
+        "t,s1,s4",
+        [(0, 0.5, 0.5), (0.01, "0.5\x00junk", 0.5)],
+        ":3:2",
+        "a control byte (0x00) at byte 9 of the line",
+    ),
+    (
+        "a control byte",
+        "t,s1,s4",
+        [(0, 0.5, 0.5), (0.01, "0.5", "\x070.5")],
+        ":3:3",
+        "a control byte (0x07) at byte 10 of the line",
+    ),
     ("not finite", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5, "inf")], ":3:3", "column 's4' is not finite"),
     (
         "time not increasing",
@@ -64,7 +80,8 @@ BAD = [
     ("lengths not assemblable", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 3.0, 0.5)], ":3:2", "cannot be assembled"),
     ("trailing comma", "t,s1,s4", [(0, 0.5, 0.5), (0.01, 0.5, "0.5,")], ":3:1", "expected 3 columns"),
     ("shorter than two periods", "t,s1,s4", [(0, 0.5, 0.5), (0.0005, 0.5, 0.5)], "", "must cover at least two"),
-    ("absurdly long", "t,s1,s4", [(0, 0.5, 0.5), (1e12, 0.5, 0.5)], "", "at most 1800 s"),
+    ("absurdly long", "t,s1,s4", [(0, 0.5, 0.5), (1e12, 0.5, 0.5)], "", "(1800 s at this rate)"),
+    ("beyond a double", "t,s1,s4", [(0, 0.5, 0.5), ("1e400", 0.5, 0.5)], ":3:1", "column 't' is not finite"),
     ("one sample", "t,s1,s4", [(0, 0.5, 0.5)], ":2:1", "at least 2 samples"),
 ]
 
@@ -88,6 +105,9 @@ def test_each_bad_reference_ends_with_one_clear_line(exe, root, tmp_path, what, 
         ("[mechanism.platform]\nmass_kg = -3.0\n", ":2:", "mechanism.platform.mass_kg"),
         ("[simulation]\nseeds = 3\n", ":2:", "simulation.seeds: unknown key"),
         ("[mechanism\n", ":1:", "not valid TOML"),
+        # a soft limit is derived or given, never both, and 0 is a length, not "the default"
+        ("[supervisor]\nsoft_max_m = [0.56, 0.0]\n", ":2:", "soft_max_m[0]: is given while supervisor.soft_limits"),
+        ('[supervisor]\nsoft_limits = "explicit"\n', ":1:", "soft_min_m[0]: must lie inside the end stops"),
     ],
 )
 def test_bad_config_ends_with_one_clear_line(exe, root, tmp_path, text, where, fragment):
@@ -109,7 +129,8 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
         "[mechanism.platform]\nmass_kg = 340.0\n[hydraulics.actuator4.valve]\nbandwidth_hz = 140.0\n"
         "[controller]\nfeedforward = false\n[controller.actuator1]\nkp = 1.5e6\n[simulation]\nseed = 7\n"
         "[truth]\npayload = 1.1\nvalve_bandwidth = 0.8\ndisplacement_offset_m = [2e-4, -1e-4]\n"
-        "[supervisor]\nend_stop_overtravel_m = 0.001\nsoft_max_m = [0.6205, 0.0]\n"
+        '[supervisor]\nend_stop_overtravel_m = 0.001\nsoft_limits = "explicit"\nsoft_min_m = [0.4564, 0.4618]\n'
+        "soft_max_m = [0.6205, 0.5369]\n"
         "[sensors]\ndisplacement_offset_m = [1e-3, 0.0]\n"
     )
     for path in (root / "configs" / "default.toml", changed):
@@ -119,6 +140,52 @@ def test_the_cpp_and_python_readers_agree(exe, root, tmp_path):
         py = loadersim.Config.from_toml(path).to_dict()
         # one writer, 17 digits: every section, every key, every double exactly
         assert cpp == py
+
+
+def test_a_reference_cut_off_in_a_number_is_refused(exe, root, tmp_path):
+    # the last line has no newline: the file may have been cut off in the middle of a number ("0.6" of "0.61")
+    ref = tmp_path / "cut.csv"
+    ref.write_text("t,s1,s4\n0,0.5,0.5\n0.01,0.5,0.5\n0.02,0.5,0.6")
+    r = run(exe, root, ref, tmp_path / "log.csv")
+    expected = f"{ref}:4:1: no newline at the end of the file: it may be cut off (every line ends with one)"
+    assert r.returncode == 2 and r.stderr.strip() == expected
+    assert not (tmp_path / "log.csv").exists()
+
+
+def test_out_of_memory_is_one_line_and_exit_2_not_an_abort(exe, root, tmp_path):
+    # 30 min of reference, the longest accepted at 2 kHz, under a 600 MB address-space limit: the run's buffers
+    # (about 0.9 GB) cannot be had, and std::bad_alloc ends at main as exit code 2 with one line
+    import resource
+
+    t = np.arange(0, 1800.0, 0.05)
+    ref = tmp_path / "long.csv"
+    ref.write_text("t,s1,s4\n" + "".join(f"{x:.2f},0.5,0.5\n" for x in t))
+
+    def limit():
+        resource.setrlimit(resource.RLIMIT_AS, (600 << 20, 600 << 20))
+
+    cfg = root / "configs" / "default.toml"
+    r = subprocess.run(
+        [str(exe), "--config", str(cfg), "--reference", str(ref), "--out", str(tmp_path / "log.csv")],
+        capture_output=True,
+        text=True,
+        preexec_fn=limit,
+    )
+    assert r.returncode == 2 and r.stderr.strip().endswith("out of memory (an input too large for this machine?)")
+
+
+def test_a_reference_from_a_pipe_and_a_config_past_its_limit(exe, root, tmp_path):
+    cfg = root / "configs" / "default.toml"
+    text = "t,s1,s4\n" + "".join(f"{t:.2f},0.5,0.5\n" for t in np.arange(0, 0.5, 0.01))
+    r = subprocess.run(
+        [str(exe), "--config", str(cfg), "--reference", "/dev/stdin", "--out", str(tmp_path / "log.csv")],
+        input=text, capture_output=True, text=True,
+    )  # fmt: skip
+    assert r.returncode == 0, r.stderr  # a pipe has no size: it is read to its end
+    big = tmp_path / "big.toml"
+    big.write_text("# " + "x" * (1 << 20) + "\n")
+    r = subprocess.run([str(exe), "--config", str(big), "--print-config"], capture_output=True, text=True)
+    assert r.returncode == 2 and r.stderr.strip().startswith(f"{big}: ") and "a configuration is at most" in r.stderr
 
 
 def test_empty_reference_file(exe, root, tmp_path):

@@ -346,9 +346,14 @@ void supervisor(std::vector<Field>& out) {
   Table t{out, "supervisor."};
   auto sv = [](double SupervisorParams::*m) { return [m](P& c) -> double& { return c.system.supervisor.*m; }; };
   auto sv2 = [](Vector2 SupervisorParams::*m) { return [m](P& c) -> Eigen::Vector2d& { return c.system.supervisor.*m; }; };
-  t.reals<2>("soft_min_m", "m", any(), "soft length limits (s1, s4), low; 0 = the workspace lengths less 2 mm",
+  t.choice<SoftLimits>("soft_limits", {{"workspace", SoftLimits::kWorkspace}, {"explicit", SoftLimits::kExplicit}},
+                       "workspace: the workspace lengths ∓ soft_margin_m; explicit: soft_min_m and soft_max_m",
+                       [](P& c) -> SoftLimits& { return c.system.supervisor.soft_limits; });
+  t.real("soft_margin_m", "m", closed(0, 0.02), "with soft_limits = workspace: the soft limits lie this far outside the workspace lengths",
+         [](P& c) -> double& { return c.system.supervisor.soft_margin_m; });
+  t.reals<2>("soft_min_m", "m", any(), "with soft_limits = explicit: the low soft length limits (s1, s4); 0 otherwise",
              sv2(&SupervisorParams::soft_min_m));
-  t.reals<2>("soft_max_m", "m", any(), "soft length limits, high; 0 = the workspace lengths plus 2 mm",
+  t.reals<2>("soft_max_m", "m", any(), "with soft_limits = explicit: the high soft length limits; 0 otherwise",
              sv2(&SupervisorParams::soft_max_m));
   t.reals<2>("velocity_limit_mps", "m/s", above(0), "length rate limits of the reference",
              sv2(&SupervisorParams::velocity_limit_mps));

@@ -37,9 +37,22 @@ ConfigError Supervisor::configure(const Controller& controller, const Supervisor
   if (!(std::isfinite(p.end_stop_overtravel_m) && p.end_stop_overtravel_m >= 0 && p.end_stop_overtravel_m <= 0.005))
     return {"supervisor.end_stop_overtravel_m", "must be in [0, 0.005] m"};
   const double over = p.end_stop_overtravel_m;
+  if (!(std::isfinite(p.soft_margin_m) && p.soft_margin_m >= 0 && p.soft_margin_m <= 0.02))
+    return {"supervisor.soft_margin_m", "must be in [0, 0.02] m"};
+  if (p.soft_limits == SoftLimits::kWorkspace) {
+    for (int i = 0; i < 2; ++i) {
+      const std::string f = i == 0 ? "[0]" : "[1]";
+      const char* given = "is given while supervisor.soft_limits is \"workspace\" (set it to \"explicit\" to use it)";
+      if (p.soft_min_m(i) != 0.0) return {"supervisor.soft_min_m" + f, given};
+      if (p.soft_max_m(i) != 0.0) return {"supervisor.soft_max_m" + f, given};
+      p.soft_min_m(i) = ws(i, 0) - p.soft_margin_m;
+      p.soft_max_m(i) = ws(i, 1) + p.soft_margin_m;
+    }
+    p.soft_limits = SoftLimits::kExplicit;  // what params() reports: the numbers in use
+  } else if (p.soft_limits != SoftLimits::kExplicit) {
+    return {"supervisor.soft_limits", "must be \"workspace\" or \"explicit\""};
+  }
   for (int i = 0; i < 2; ++i) {
-    if (p.soft_min_m(i) == 0.0) p.soft_min_m(i) = ws(i, 0) - 0.002;
-    if (p.soft_max_m(i) == 0.0) p.soft_max_m(i) = ws(i, 1) + 0.002;
     const std::string f = i == 0 ? "[0]" : "[1]";
     const std::string where = over > 0 ? "no further past the end stops than end_stop_overtravel_m" : "inside the end stops";
     if (!(p.soft_min_m(i) >= m.params().end_stop_min_m(i) - over && p.soft_min_m(i) < p.soft_max_m(i)))

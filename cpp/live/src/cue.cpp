@@ -27,6 +27,9 @@ namespace {
 
 constexpr std::size_t kMaxFields = 8;
 constexpr double kMaxTime_s = 1e7;  // a sender clock past 116 days is not a simulation's
+// Two cues closer than this give no slope to extrapolate with (found by fuzz_cue: 1e-320 s apart, the slope was
+// infinite and the extrapolated value NaN)
+constexpr double kMinExtrapolationSpan_s = 1e-9;
 
 Message invalid(Drop why) noexcept {
   Message m;
@@ -272,11 +275,11 @@ bool CueStream::sample(double t_s, Vector2& out, bool& pose) noexcept {
   } else {
     ++extrapolated;
   }
-  if (count_ < 2) {
-    out = newest.v;  // nothing to extrapolate from: held
+  const double span = count_ < 2 ? 0.0 : newest.t_s - at(count_ - 2).t_s;
+  if (span < kMinExtrapolationSpan_s) {
+    out = newest.v;  // nothing to extrapolate from (one point, or two closer than a nanosecond): held
   } else {
-    const Point& a = at(count_ - 2);
-    out = newest.v + over / (newest.t_s - a.t_s) * (newest.v - a.v);
+    out = newest.v + over / span * (newest.v - at(count_ - 2).v);
   }
   const double bound = pose ? params_.limits.angle_max_rad : params_.limits.omega_max_radps;
   out = out.cwiseMax(-bound).cwiseMin(bound);  // a wild slope between two close cues stays inside the cue limits

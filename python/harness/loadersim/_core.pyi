@@ -645,6 +645,7 @@ class ControllerParams:
     def rate_hz(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
 class SupervisorParams:
+    soft_limits: str
     def __init__(self) -> None:
         ...
     @property
@@ -730,6 +731,12 @@ class SupervisorParams:
         ...
     @pressure_min_pa.setter
     def pressure_min_pa(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
+        ...
+    @property
+    def soft_margin_m(self) -> float:
+        ...
+    @soft_margin_m.setter
+    def soft_margin_m(self, arg0: typing.SupportsFloat | typing.SupportsIndex) -> None:
         ...
     @property
     def soft_max_m(self) -> typing.Annotated[numpy.typing.NDArray[numpy.float64], "[2, 1]"]:

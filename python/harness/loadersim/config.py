@@ -98,17 +98,31 @@ def _locator(path: Path, text: str, doc: dict) -> Callable[[str], str]:
     return locate
 
 
+# as the binary's limit (cpp/cli/config_file.hpp, kMaxConfigBytes): a real configuration is a few kB
+MAX_CONFIG_BYTES = 1 << 20
+
+
 def read_toml(path: str | PathLike) -> tuple[dict, Callable[[str], str]]:
     """Parse a TOML file; returns the document and a function naming the file and line of a field."""
     path = Path(path)
     try:
-        text = path.read_text(encoding="utf-8")
+        with open(path, "rb") as f:  # no more than the limit is read
+            raw = f.read(MAX_CONFIG_BYTES + 1)
     except OSError as e:
         raise ConfigFileError(f"{path}: cannot read: {e.strerror}") from None
+    if len(raw) > MAX_CONFIG_BYTES:
+        raise ConfigFileError(f"{path}: more than {MAX_CONFIG_BYTES} bytes; a configuration is a few kB")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as e:
+        line = raw.count(b"\n", 0, e.start) + 1
+        raise ConfigFileError(f"{path}:{line}: not UTF-8 text (byte {e.start}: {raw[e.start]:#04x})") from None
     try:
         doc = tomllib.loads(text)
     except tomllib.TOMLDecodeError as e:
         raise ConfigFileError(f"{path}: not valid TOML: {e}") from None
+    except RecursionError:  # tomllib parses nested arrays and inline tables recursively
+        raise ConfigFileError(f"{path}: not valid TOML: arrays or tables nested too deeply") from None
     return doc, _locator(path, text, doc)
 
 

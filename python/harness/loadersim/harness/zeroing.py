@@ -158,6 +158,7 @@ def supervisor_for(cfg: Config, sweep: Sweep) -> Config:
     over = sweep.overtravel_m + 0.5e-3
     ends = Mechanism(cfg.mechanism).end_stops
     c.supervisor.end_stop_overtravel_m = over
+    c.supervisor.soft_limits = "explicit"
     c.supervisor.soft_min_m = (ends[:, 0] - over).tolist()
     c.supervisor.soft_max_m = (ends[:, 1] + over).tolist()
     return c

@@ -36,6 +36,7 @@ LOGICAL_COLUMNS = ("t", "omega_x", "omega_y", "omega_z", "accel_x", "accel_y", "
 REQUIRED_COLUMNS = LOGICAL_COLUMNS[:7]
 ANGLE_COLUMNS = ("roll", "pitch")
 G0_MPS2 = 9.80665  # standard gravity: 1 g in m/s²
+MAX_LOG_BYTES = 1 << 30  # a ride log larger than 1 GiB is refused before it is parsed
 UNITS = {  # quantity → unit name → factor to SI
     "t": {"s": 1.0, "ms": 1e-3},
     "omega": {"rad/s": 1.0, "deg/s": math.pi / 180.0},
@@ -253,9 +254,12 @@ class _Log:
 
     def read_lines(self):
         try:
-            raw = self.path.read_bytes()
+            with open(self.path, "rb") as f:  # no more than the limit is read
+                raw = f.read(MAX_LOG_BYTES + 1)
         except OSError as e:
             raise RideFileError(f"{self.name}: cannot read the file: {e.strerror or e}") from e
+        if len(raw) > MAX_LOG_BYTES:
+            raise self.fail(None, f"more than {MAX_LOG_BYTES} bytes (1 GiB); cut the log into parts")
         try:
             text = raw.decode("utf-8-sig")
         except UnicodeDecodeError as e:
@@ -274,11 +278,14 @@ class _Log:
         if header is None:
             raise self.fail(None, "no header line (the file is empty or has only comments)")
         self.delimiter = next((d for d in (",", "\t", ";") if d in header[1]), ",")
-        return header[0], [f.strip() for f in self.split(header[1])], records
+        return header[0], [f.strip() for f in self.split(header[1], header[0])], records
 
-    def split(self, line: str) -> list[str]:
+    def split(self, line: str, number: int) -> list[str]:
         if '"' in line:
-            return next(csv.reader([line], delimiter=self.delimiter))
+            try:
+                return next(csv.reader([line], delimiter=self.delimiter))
+            except csv.Error as e:  # a quoted field past the csv module's limit (128 KiB), or a stray quote
+                raise self.fail(number, f"not a CSV line: {e}") from None
         return line.split(self.delimiter)
 
     def resolve_columns(self, header_line: int, header: list[str]) -> None:
@@ -316,7 +323,7 @@ class _Log:
         nonfinite_text: dict[tuple[int, int], str] = {}
         order = [("t", self.index["t"])] + [(c, self.index[c]) for c in self.cols]
         for row, (number, text) in enumerate(records):
-            fields = self.split(text)
+            fields = self.split(text, number)
             if len(fields) != nfield:
                 raise self.fail(number, f"{len(fields)} fields, the header (line {header_line}) has {nfield}")
             line[row] = number

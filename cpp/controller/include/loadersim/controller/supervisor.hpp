@@ -46,9 +46,19 @@ const char* fault_name(int bit) noexcept;
 constexpr std::uint32_t kFaultsLoopLost = kFaultInputNonFinite | kFaultDisplacementRange | kFaultDisplacementRate |
                                           kFaultDisplacementStuck | kFaultSupplyLost | kFaultPressureRange;
 
+/// Where the soft length limits come from.
+enum class SoftLimits : std::uint8_t {
+  kWorkspace = 0,  // the workspace lengths, less and plus soft_margin_m; soft_min_m and soft_max_m stay 0
+  kExplicit,       // soft_min_m and soft_max_m as given (0 is a length like any other, and refused)
+};
+
 struct SupervisorParams {
-  Vector2 soft_min_m = Vector2::Zero();       // 0 → workspace lengths less 2 mm (set by configure)
-  Vector2 soft_max_m = Vector2::Zero();       // 0 → workspace lengths plus 2 mm
+  // The soft length limits. configure() derives them from the workspace (kWorkspace), and its params() then
+  // hold the numbers it uses, as kExplicit. A number given with kWorkspace is refused, not ignored.
+  SoftLimits soft_limits = SoftLimits::kWorkspace;
+  double soft_margin_m = 0.002;               // kWorkspace: how far outside the workspace lengths, in [0, 0.02] m
+  Vector2 soft_min_m = Vector2::Zero();       // kExplicit: the low limits (s1, s4), m
+  Vector2 soft_max_m = Vector2::Zero();       // kExplicit: the high limits, m
   // Commissioning only (sensor zeroing, loadersim.harness.zeroing): the soft limits may lie this far past the
   // end stops, so that a reference can drive a cylinder onto its stop whatever its transducer's zero error.
   // 0 in service: the soft limits then lie inside the end stops. In [0, 0.005], m.
