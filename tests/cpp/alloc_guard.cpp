@@ -22,11 +22,12 @@ void on_free(const volatile void*) {}
 const int g_hooks = __sanitizer_install_malloc_and_free_hooks(on_malloc, on_free) ? 1 : (std::abort(), 0);
 }  // namespace
 #else
-// glibc's own entry points, so the interposed malloc can forward without dlsym.
+// glibc's own entry points, so the interposed allocator can forward without dlsym.
 extern "C" {
 void* __libc_malloc(std::size_t size);
 void* __libc_calloc(std::size_t n, std::size_t size);
 void* __libc_realloc(void* p, std::size_t size);
+void* __libc_memalign(std::size_t alignment, std::size_t size);
 }
 
 extern "C" {
@@ -41,6 +42,23 @@ void* calloc(std::size_t n, std::size_t size) {
 void* realloc(void* p, std::size_t size) {
   note();
   return __libc_realloc(p, size);
+}
+// the aligned entry points too; libstdc++'s aligned operator new goes through aligned_alloc
+void* aligned_alloc(std::size_t alignment, std::size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
+}
+void* memalign(std::size_t alignment, std::size_t size) {
+  note();
+  return __libc_memalign(alignment, size);
+}
+int posix_memalign(void** out, std::size_t alignment, std::size_t size) {
+  note();
+  if (alignment < sizeof(void*) || (alignment & (alignment - 1)) != 0) return 22;  // EINVAL
+  void* p = __libc_memalign(alignment, size);
+  if (p == nullptr && size != 0) return 12;  // ENOMEM
+  *out = p;
+  return 0;
 }
 }
 #endif

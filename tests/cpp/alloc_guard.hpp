@@ -1,5 +1,5 @@
-// Counts heap allocations made while a guard is active (malloc, calloc, realloc and every operator new,
-// which libstdc++ routes through malloc). Used to prove the real-time calls allocate nothing.
+// Counts heap allocations made while a guard is active (malloc, calloc, realloc, aligned_alloc, memalign,
+// posix_memalign, and every operator new, which libstdc++ routes through them; under ASan, the sanitizer's hooks). Used to prove the real-time calls allocate nothing.
 #pragma once
 
 #include <cstddef>

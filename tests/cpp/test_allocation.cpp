@@ -1,6 +1,8 @@
 // The real-time calls allocate nothing: 10,000 calls of each with allocation counting on.
 #include <gtest/gtest.h>
 
+#include <cstdlib>
+#include <new>
 #include <vector>
 
 #include "alloc_guard.hpp"
@@ -18,6 +20,55 @@ TEST(Allocation, TheCounterSeesAnAllocation) {
   const std::size_t n = counter.count();
   delete v;
   EXPECT_GE(n, 2u);
+}
+
+TEST(Allocation, TheCounterSeesEveryAllocatorEntryPoint) {
+  // malloc, calloc, realloc, aligned_alloc, posix_memalign, and new in its plain, array, aligned and nothrow forms
+  AllocationCounter counter;
+  std::size_t before = counter.count();
+  static void* volatile sink = nullptr;  // each pointer escapes, so that no allocation is elided by the compiler
+  (void)sink;
+  auto counted = [&] {
+    const std::size_t now = counter.count(), n = now - before;
+    before = now;
+    return n;
+  };
+  void* m = std::malloc(24);
+  sink = m;
+  EXPECT_GE(counted(), 1u);
+  void* c = std::calloc(3, 8);
+  sink = c;
+  EXPECT_GE(counted(), 1u);
+  m = std::realloc(m, 4096);
+  sink = m;
+  EXPECT_GE(counted(), 1u);
+  void* a = std::aligned_alloc(64, 128);
+  sink = a;
+  EXPECT_GE(counted(), 1u);
+  void* pm = nullptr;
+  ASSERT_EQ(posix_memalign(&pm, 64, 128), 0);
+  sink = pm;
+  EXPECT_GE(counted(), 1u);
+  struct alignas(64) Wide {
+    double x[8];
+  };
+  Wide* w = new Wide;  // aligned new
+  sink = w;
+  EXPECT_GE(counted(), 1u);
+  Wide* ws = new Wide[3];
+  sink = ws;
+  EXPECT_GE(counted(), 1u);
+  int* i = new (std::nothrow) int(3);
+  sink = i;
+  EXPECT_GE(counted(), 1u);
+  delete i;
+  delete[] ws;
+  delete w;
+  std::free(pm);
+  std::free(a);
+  std::free(c);
+  std::free(m);
+  EXPECT_EQ(counted(), 0u);  // frees are not allocations
 }
 
 // Runs every hot call 10,000 times on `model`; returns the allocations counted.
